@@ -15,22 +15,22 @@ The directory is ``$SINGULARITY_AVOIDANCE_CACHE_DIR`` when set, else
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
-import tempfile
 from pathlib import Path
 from typing import Any, ClassVar
 
 import sympy as sp
 
 from singularity_avoidance.chain import PlanarChain
+from singularity_avoidance.fileio import atomic_write_text
 
 __all__ = [
     "CACHE_FORMAT",
     "CacheEntry",
     "DeterminantCache",
-    "atomic_write_text",
     "chain_key",
     "default_cache_dir",
     "expr_from_tree",
@@ -82,7 +82,7 @@ def expr_from_tree(tree: Any) -> sp.Expr:
     if head == "rat":
         return sp.Rational(int(args[0]), int(args[1]))
     if head in _FUNCTIONS:
-        return _FUNCTIONS[head](*(expr_from_tree(a) for a in args))  # type: ignore[no-any-return]
+        return _FUNCTIONS[head](*(expr_from_tree(a) for a in args))
     raise ValueError(f"unknown expression node {head!r}")
 
 
@@ -99,19 +99,6 @@ def chain_key(chain: PlanarChain) -> str:
     }
     text = json.dumps(description, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same directory."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 class DeterminantCache:
@@ -170,7 +157,5 @@ class DeterminantCache:
         rows = [{"secondary": list(sec), "determinant": expr_to_tree(det),
                  "depends_on": list(dep), "zero": zero}
                 for sec, (det, dep, zero) in entry.items()]
-        try:
+        with contextlib.suppress(OSError):
             atomic_write_text(self.path(key), json.dumps({"key": key, "rows": rows}))
-        except OSError:
-            pass

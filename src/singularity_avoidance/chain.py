@@ -42,7 +42,7 @@ import numpy as np
 import numpy.typing as npt
 from pydantic import BaseModel, ConfigDict, Field
 
-from hybrid_automata.errors import HybridAutomatonError, ModelError, known_list
+from hybrid_automata.errors import ModelError, known_list
 
 __all__ = [
     "EndEffectorSpec",
@@ -128,24 +128,24 @@ def chain_problems(section: RobotSection) -> list[tuple[Path, str]]:
         where: Path = ("joints", i)
         label = f"joint {joint.name!r}"
         if not _is_identifier(joint.name):
-            problems.append((where + ("name",), f"{label}: name must be an identifier"))
+            problems.append(((*where, "name"), f"{label}: name must be an identifier"))
         elif joint.name in RESERVED_NAMES:
             problems.append(
-                (where + ("name",), f"{label}: name is reserved for the virtual chain "
+                ((*where, "name"), f"{label}: name is reserved for the virtual chain "
                  f"({known_list(RESERVED_NAMES)})")
             )
         elif joint.name in names:
-            problems.append((where + ("name",), f"{label}: duplicate joint name"))
+            problems.append(((*where, "name"), f"{label}: duplicate joint name"))
         names.append(joint.name)
         if joint.type == "prismatic":
             if joint.axis is None:
                 problems.append((where, f"{label}: a prismatic joint needs an axis"))
             elif not all(math.isfinite(c) for c in joint.axis) or math.hypot(*joint.axis) == 0:
-                problems.append((where + ("axis",), f"{label}: axis must be finite and nonzero"))
+                problems.append(((*where, "axis"), f"{label}: axis must be finite and nonzero"))
         elif joint.axis is not None:
-            problems.append((where + ("axis",), f"{label}: a revolute joint takes no axis"))
+            problems.append(((*where, "axis"), f"{label}: a revolute joint takes no axis"))
         if not all(math.isfinite(c) for c in _offset_vector(joint.offset)):
-            problems.append((where + ("offset",), f"{label}: offset must be finite"))
+            problems.append(((*where, "offset"), f"{label}: offset must be finite"))
     if not all(math.isfinite(c) for c in _offset_vector(section.end_effector.offset)):
         problems.append((("end_effector", "offset"), "end effector: offset must be finite"))
     if not problems:
@@ -184,7 +184,7 @@ def secondary_problems(secondary: Sequence[str], names: Sequence[str]) -> list[t
     problems: list[tuple[Path, str]] = []
     for i, name in enumerate(secondary):
         if name not in names:
-            problems.append(((i,), f"unknown joint {name!r}; joints: {known_list(names)}"))
+            problems.append(((i,), f"unknown joint {name!r}; joints: {known_list(set(names))}"))
     if len(set(secondary)) != len(secondary):
         problems.append(((), "secondary joints must be distinct"))
     if len(secondary) != 3:
@@ -322,7 +322,7 @@ class PlanarChain:
             q[self.index(name)] = float(value)
         return q
 
-    def as_mapping(self, q: Sequence[float]) -> dict[str, float]:
+    def as_mapping(self, q: Sequence[float] | FloatArray) -> dict[str, float]:
         """Joint name → value of the posture ``q``."""
         return {name: float(v) for name, v in zip(self.names, q, strict=True)}
 
