@@ -1,0 +1,150 @@
+"""``hybrid simulate SPEC``: run a spec and write JSON, CSV and a plot.
+
+Exit codes: 0 when the run ends normally, that is with ``t_end``, ``zeno`` or ``max_jumps``
+(a Zeno model such as the bouncing ball legitimately ends with ``zeno``); 1 when it fails
+(``blocked``, ``solver_failure``, ``non_finite``); 2 for invalid input (spec, options, output
+paths). Output files are written atomically and also after a failed run (they describe it).
+A one-paragraph summary goes to stdout, or to stderr when ``--json -`` writes JSON to stdout.
+A progress bar (tqdm) is shown on stderr only when stderr is a terminal.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, TextIO
+
+from ..errors import InvalidOptionError, SpecError
+from ..simulate import SOLVE_IVP_METHODS
+from ..trajectory import Trajectory
+
+__all__ = ["FAILED_CAUSES", "register", "run", "summary"]
+
+#: Termination causes that make ``hybrid simulate`` exit with 1.
+FAILED_CAUSES = frozenset({"blocked", "solver_failure", "non_finite"})
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser(
+        "simulate",
+        help="simulate a spec; write JSON, CSV, plot",
+        description=(
+            "Simulate a spec file. Exit code 0 for a run ending with t_end, zeno or max_jumps, "
+            "1 for blocked, solver_failure or non_finite, 2 for invalid input."
+        ),
+        epilog=(
+            "examples:\n"
+            "  hybrid simulate specs/bouncing_ball.yaml --plot ball.png\n"
+            "  hybrid simulate specs/bouncing_ball.yaml --set e=0.5 --json -\n"
+            "  hybrid simulate specs/thermostat.yaml --set x=19 --t-end 60 --csv run.csv\n"
+            "  hybrid simulate specs/water_tanks.yaml --set simulation.zeno.jumps=20"
+        ),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("spec", metavar="SPEC", help="spec file")
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="override a parameter, an initial value or a dotted path (repeatable)",
+    )
+    parser.add_argument("--t-end", type=float, metavar="T", help="end time (replaces simulation.t_end)")
+    parser.add_argument("--method", choices=(*SOLVE_IVP_METHODS, "Euler"), help="integration method")
+    parser.add_argument("--json", metavar="PATH|-", help="write the run as JSON (- for stdout)")
+    parser.add_argument("--csv", metavar="PATH", help="write the integrator points as CSV")
+    parser.add_argument("--plot", metavar="PATH", help="draw the run (png, svg, pdf, ...)")
+    parser.set_defaults(handler=run)
+
+
+def summary(traj: Trajectory) -> str:
+    """A short human-readable summary of a run."""
+    term = traj.termination
+    state = ", ".join(f"{k} = {v:.6g}" for k, v in traj.final_state.items())
+    return (
+        f"{traj.automaton}: {term.cause} at t = {term.t:.9g} in {term.location!r} "
+        f"after {len(traj.jumps)} jump(s)\n"
+        f"  {term.message}\n"
+        f"  final state: {state}"
+    )
+
+
+def _progress(t0: float, t_end: float) -> tuple[Callable[[float], None] | None, Callable[[], None]]:
+    if not sys.stderr.isatty():
+        return None, lambda: None
+    from tqdm import tqdm
+
+    bar = tqdm(total=max(t_end - t0, 0.0), unit="t", file=sys.stderr, leave=False,
+               bar_format="{l_bar}{bar}| t={n:.4g}/{total:.4g} [{elapsed}]")
+
+    def update(t: float) -> None:
+        bar.n = min(max(t - t0, 0.0), bar.total)
+        bar.refresh()
+
+    return update, bar.close
+
+
+def _check_outputs(args: argparse.Namespace, filename: str) -> None:
+    problems: list[str] = []
+    if args.plot:
+        from ..plot import supported_formats
+
+        fmt = Path(args.plot).suffix.lstrip(".").lower()
+        if fmt not in supported_formats():
+            problems.append(
+                f"hybrid simulate: --plot {args.plot}: unknown format {fmt!r}; "
+                f"supported: {', '.join(supported_formats())}"
+            )
+    for opt in ("json", "csv", "plot"):
+        value = getattr(args, opt)
+        if value and value != "-" and Path(value).is_dir():
+            problems.append(f"hybrid simulate: --{opt} {value}: is a directory")
+    if problems:
+        raise SpecError(problems)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..simulate import simulate
+    from ..spec import load_spec
+    from ..spec.overrides import parse_assignment
+
+    overrides: dict[str, str] = {}
+    for item in args.overrides:
+        try:
+            name, value = parse_assignment(item)
+        except ValueError as exc:
+            raise SpecError([f"hybrid simulate: --set: {exc}"]) from None
+        overrides[name] = value
+    _check_outputs(args, args.spec)
+    spec = load_spec(args.spec, overrides=overrides, t_end=args.t_end)
+    options = spec.options
+    if args.method:
+        try:
+            options = options.with_changes(method=args.method)
+        except InvalidOptionError as exc:  # pragma: no cover - argparse checks the choices
+            raise SpecError([f"hybrid simulate: --method: {exc}"]) from None
+    progress, close = _progress(options.t0, options.t_end)
+    try:
+        traj = simulate(spec.automaton, options, progress=progress)
+    finally:
+        close()
+    out: TextIO = sys.stderr if args.json == "-" else sys.stdout
+    try:
+        if args.json == "-":
+            sys.stdout.write(traj.to_json() + "\n")
+        elif args.json:
+            traj.write_json(args.json)
+        if args.csv:
+            traj.write_csv(args.csv)
+        if args.plot:
+            from ..plot import plot_trajectory
+
+            plot_trajectory(traj, args.plot)
+    except OSError as exc:
+        print(f"hybrid simulate: error: cannot write output: {exc}", file=sys.stderr)
+        return 2
+    print(summary(traj), file=out)
+    return 1 if traj.termination.cause in FAILED_CAUSES else 0
