@@ -1,0 +1,246 @@
+"""Verification campaigns: every property of a spec, in one process or many.
+
+Work is cut into :class:`WorkUnit` objects (spec path, a batch of examples with its seed,
+``--set`` overrides; each unit searches every property): plain picklable data handed to the top-level function
+:func:`run_unit`, which reloads the spec itself. That makes the work spawn-safe for
+:class:`concurrent.futures.ProcessPoolExecutor` and equally usable with any other executor
+(``dask.distributed.Client.map(run_unit, units)``, see ``docs/verification.md``).
+
+Units are fixed by the spec, ``examples``, ``seed`` and ``batch_size`` alone, never by the
+number of jobs, and results are merged in unit order: ``--jobs 2`` gives exactly the verdicts
+(and counterexamples) of ``--jobs 1``.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+from collections.abc import Callable, Mapping, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..errors import SpecError
+from ..expressions import RESERVED
+from ..model import HybridAutomaton
+from .properties import Property, build_property
+from .search import SearchResult, SpecBuilder, reproduce_command, search_property
+from .section import Varied, VerifySection, check_names, parse_verify_section
+
+__all__ = [
+    "BATCH_SEED_STRIDE",
+    "DEFAULT_BATCHES",
+    "CampaignResult",
+    "Plan",
+    "PropertyVerdict",
+    "WorkUnit",
+    "automaton_namespace",
+    "load_plan",
+    "make_units",
+    "merge_results",
+    "run_campaign",
+    "run_unit",
+]
+
+#: Seed of batch ``k`` of a property: ``seed + k * BATCH_SEED_STRIDE``.
+BATCH_SEED_STRIDE = 1_000_003
+
+
+def automaton_namespace(automaton: HybridAutomaton) -> list[str]:
+    """Every name a property may use: parameters, variables, inputs, signals, the algebraic
+    variables of every location (explicit, implicit and plug-in supplied) and ``t``."""
+    names = list(automaton.namespace)
+    for loc in automaton.locations:
+        names.extend(loc.algebraic_names)
+        if loc.implicit is not None:
+            names.extend(loc.implicit.unknowns)
+    names.append("t")
+    return sorted(set(names) - (set(RESERVED) - {"t"}))
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A spec's verification plan: its validated section and executable properties."""
+
+    spec_path: str
+    section: VerifySection
+    properties: tuple[Property, ...]
+    varied: tuple[Varied, ...]
+    overrides: tuple[tuple[str, str], ...] = ()
+    t_end: float | None = None
+
+    @property
+    def builder(self) -> SpecBuilder:
+        return SpecBuilder(self.spec_path, self.overrides, self.t_end)
+
+
+def _override_items(overrides: Mapping[str, Any] | None) -> tuple[tuple[str, str], ...]:
+    return tuple((str(k), str(v)) for k, v in (overrides or {}).items())
+
+
+def load_plan(
+    spec_path: str, overrides: Mapping[str, Any] | None = None, t_end: float | None = None
+) -> Plan:
+    """Load ``spec_path`` and validate its ``verify`` section (``SpecError`` otherwise)."""
+    from ..spec import load_spec
+
+    spec = load_spec(spec_path, overrides=overrides, t_end=t_end)
+    data = spec.document.get("verify")
+    if data is None:
+        raise SpecError([f"{spec_path}:1:1: verify: the spec has no verify section "
+                         "(see docs/verification.md)"])
+    section = parse_verify_section(data, spec.error,
+                                   key_error=lambda p, m: spec.source.error(p, m, key=True))
+    m = spec.automaton
+    check_names(section, parameters=m.parameters, variables=m.variables, namespace=automaton_namespace(m),
+                error=spec.error)
+    props = tuple(build_property(p) for p in section.properties)
+    return Plan(spec_path, section, props, tuple(section.varied()), _override_items(overrides), t_end)
+
+
+@dataclass(frozen=True)
+class WorkUnit:
+    """One batch of examples for every property: plain data, picklable, spawn-safe."""
+
+    spec_path: str
+    batch: int
+    examples: int
+    seed: int
+    overrides: tuple[tuple[str, str], ...] = ()
+    t_end: float | None = None
+
+
+#: Batches a search is cut into when no batch size is given (fixed, so that ``--jobs`` never
+#: changes which examples are drawn).
+DEFAULT_BATCHES = 4
+
+
+def make_units(plan: Plan, examples: int, seed: int, batch_size: int | None = None) -> list[WorkUnit]:
+    """Units in a fixed order (by batch): ``batch_size`` examples each, or ``examples`` cut into
+    :data:`DEFAULT_BATCHES` batches. Batch ``k`` searches with seed ``seed + k *
+    BATCH_SEED_STRIDE``."""
+    size = batch_size if batch_size is not None else math.ceil(examples / DEFAULT_BATCHES)
+    size = max(1, min(size, examples))
+    n_batches = math.ceil(examples / size)
+    return [
+        WorkUnit(plan.spec_path, k, min(size, examples - k * size), seed + k * BATCH_SEED_STRIDE,
+                 plan.overrides, plan.t_end)
+        for k in range(n_batches)
+    ]
+
+
+_PLANS: dict[tuple[str, tuple[tuple[str, str], ...], float | None], Plan] = {}
+
+
+def run_unit(unit: WorkUnit, progress: Callable[[], None] | None = None) -> list[SearchResult]:
+    """Search one batch for every property (in spec order; runs are simulated once and shared
+    through the per-process cache). A top-level function: safe to pickle and to run in a
+    spawned process or on a Dask worker."""
+    key = (unit.spec_path, unit.overrides, unit.t_end)
+    plan = _PLANS.get(key)
+    if plan is None:
+        plan = load_plan(unit.spec_path, dict(unit.overrides), unit.t_end)
+        _PLANS[key] = plan
+    return [
+        search_property(prop, plan.builder, plan.varied, examples=unit.examples, seed=unit.seed,
+                        constants=plan.section.constants, progress=progress)
+        for prop in plan.properties
+    ]
+
+
+@dataclass(frozen=True)
+class PropertyVerdict:
+    """The merged result of one property over all its batches."""
+
+    name: str
+    kind: str
+    holds: bool
+    examples: int
+    shrinks: int
+    result: SearchResult | None  # the failing batch (lowest index), or None when it holds
+    reproduce: str
+
+    def to_dict(self) -> dict[str, Any]:
+        cx = self.result.counterexample if self.result is not None else None
+        return {
+            "name": self.name,
+            "kind": self.kind,
+            "holds": self.holds,
+            "examples": self.examples,
+            "shrinks": self.shrinks,
+            "counterexample": cx.to_dict() if cx is not None else None,
+            "reproduce": self.reproduce,
+        }
+
+
+@dataclass(frozen=True)
+class CampaignResult:
+    """Every property's verdict, in spec order."""
+
+    spec_path: str
+    seed: int
+    examples: int
+    verdicts: tuple[PropertyVerdict, ...]
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def holds(self) -> bool:
+        return all(v.holds for v in self.verdicts)
+
+
+def merge_results(
+    plan: Plan, units: Sequence[WorkUnit], results: Sequence[Sequence[SearchResult]]
+) -> list[PropertyVerdict]:
+    """Merge unit results (aligned with ``units``) into one verdict per property; a refuted
+    property keeps the counterexample of its lowest failing batch."""
+    verdicts = []
+    for i, prop in enumerate(plan.properties):
+        mine = sorted(((u.batch, r[i]) for u, r in zip(units, results, strict=True)), key=lambda p: p[0])
+        failing = [r for _, r in mine if not r.holds]
+        first = failing[0] if failing else None
+        reproduce = ""
+        if first is not None and first.counterexample is not None:
+            reproduce = reproduce_command(plan.spec_path, {**dict(plan.overrides),
+                                                           **first.counterexample.overrides},
+                                          ("--t-end", repr(plan.t_end)) if plan.t_end is not None else ())
+        verdicts.append(PropertyVerdict(
+            prop.name, prop.kind, first is None, sum(r.examples for _, r in mine),
+            sum(r.shrinks for _, r in mine), first, reproduce))
+    return verdicts
+
+
+def run_campaign(
+    plan: Plan,
+    *,
+    examples: int | None = None,
+    seed: int | None = None,
+    jobs: int = 1,
+    batch_size: int | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> CampaignResult:
+    """Check every property of ``plan``; ``jobs > 1`` uses spawned worker processes.
+
+    ``progress(n)`` is called with the number of examples just completed.
+    """
+    n = examples if examples is not None else plan.section.examples
+    s = seed if seed is not None else plan.section.seed
+    units = make_units(plan, n, s, batch_size)
+    _PLANS.setdefault((plan.spec_path, plan.overrides, plan.t_end), plan)
+    results: list[list[SearchResult] | None] = [None] * len(units)
+    if jobs <= 1 or len(units) == 1:
+        tick = (lambda: progress(1)) if progress is not None else None
+        for k, unit in enumerate(units):
+            results[k] = run_unit(unit, tick)
+    else:
+        ctx = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=min(jobs, len(units)), mp_context=ctx) as pool:
+            futures: dict[Future[list[SearchResult]], int] = {
+                pool.submit(run_unit, u): k for k, u in enumerate(units)
+            }
+            for fut in as_completed(futures):
+                k = futures[fut]
+                results[k] = fut.result()
+                if progress is not None:
+                    progress(units[k].examples * len(plan.properties))
+    done = [r for r in results if r is not None]
+    return CampaignResult(plan.spec_path, s, n, tuple(merge_results(plan, units, done)))

@@ -1,0 +1,81 @@
+"""Verification reports: the JSON contract and a readable text form.
+
+The JSON is ``{"properties": [{"name", "holds", "examples", "counterexample", "reproduce",
+...}], ...}`` where ``counterexample`` is ``null`` or ``{"parameters": {...}, "initial":
+{...}, "t": float, "location": str, ...}``; extra keys (``kind``, ``shrinks``, the
+violation's ``value``, ``message`` and ``state``; top-level ``spec``, ``seed``,
+``examples_requested``, ``holds``) may be added, never removed. Nothing in it depends on the
+number of jobs or on wall-clock time, so equal seeds give byte-identical reports.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+from ..io import atomic_write_text
+from .campaign import CampaignResult
+
+__all__ = ["report_dict", "report_json", "report_text", "write_report"]
+
+
+def report_dict(result: CampaignResult) -> dict[str, Any]:
+    """The JSON contract as plain data."""
+    return {
+        "spec": result.spec_path,
+        "seed": result.seed,
+        "examples_requested": result.examples,
+        "holds": result.holds,
+        "properties": [v.to_dict() for v in result.verdicts],
+    }
+
+
+def _finite(obj: Any) -> Any:
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return str(obj)
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_finite(v) for v in obj]
+    return obj
+
+
+def report_json(result: CampaignResult, indent: int | None = 2) -> str:
+    return json.dumps(_finite(report_dict(result)), indent=indent, allow_nan=False)
+
+
+def write_report(result: CampaignResult, path: str) -> None:
+    """Write the JSON report to ``path`` atomically (``-``: standard output)."""
+    text = report_json(result) + "\n"
+    if path == "-":
+        print(text, end="")
+    else:
+        atomic_write_text(path, text)
+
+
+def _num(v: Any) -> str:
+    return f"{v:.9g}" if isinstance(v, float) else str(v)
+
+
+def report_text(result: CampaignResult) -> str:
+    """A readable summary: one block per property, counterexamples with their reproduction."""
+    lines = [f"verify {result.spec_path}  (seed {result.seed}, "
+             f"up to {result.examples} examples per property)"]
+    width = max((len(v.name) for v in result.verdicts), default=0)
+    for v in result.verdicts:
+        mark = "holds  " if v.holds else "REFUTED"
+        extra = "" if v.holds else f", shrunk in {v.shrinks} runs"
+        lines.append(f"  {mark} {v.name:<{width}}  [{v.kind}]  {v.examples} examples{extra}")
+        cx = v.result.counterexample if v.result is not None else None
+        if cx is not None:
+            values = {**cx.parameters, **cx.initial, **cx.plugin}
+            shown = ", ".join(f"{k}={_num(x)}" for k, x in values.items()) or "(no varied values)"
+            viol = cx.violation
+            lines.append(f"          counterexample: {shown}")
+            lines.append(f"          violation: {viol.message}")
+            lines.append(f"          reproduce: {v.reproduce}")
+    n_bad = sum(not v.holds for v in result.verdicts)
+    lines.append(f"{len(result.verdicts) - n_bad} of {len(result.verdicts)} properties hold"
+                 + (f"; {n_bad} refuted" if n_bad else ""))
+    return "\n".join(lines)

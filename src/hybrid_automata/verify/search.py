@@ -1,0 +1,322 @@
+"""Hypothesis-driven search for counterexamples of one property.
+
+Every varied name gets a strategy: ``floats(low, high)`` for a :class:`~.section.Range`,
+``sampled_from(choices)`` for :class:`~.section.Choices`. For each property, hypothesis runs
+an inner test function programmatically (``given`` + ``settings(max_examples=N,
+database=None, deadline=None)`` + ``seed(S)``); the inner function builds the automaton for
+the drawn values, simulates it and checks the property. When the property fails, hypothesis
+shrinks the drawn values and replays the minimal failing example last; that example, the time
+and location of its violation are the counterexample.
+
+The search does not depend on pytest or on any hypothesis profile: its settings derive from
+hypothesis' built-in ``default`` profile. With the same seed, the same examples are drawn in
+any process, which is what makes ``--jobs`` reproducible.
+
+Runs are cached per process (keyed by the builder and the drawn values): properties searched
+with one seed draw the same examples, so each run is simulated once for all of them.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import shlex
+from collections import OrderedDict
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+from hypothesis import HealthCheck, Phase, Verbosity, given, settings
+from hypothesis import seed as hypothesis_seed
+from hypothesis import strategies as st
+
+from ..errors import HybridAutomatonError, SimulationError
+from ..model import HybridAutomaton
+from ..runtime import CompiledAutomaton
+from ..simulate import SimulationOptions, simulate
+from ..trajectory import Trajectory
+from .properties import Property, PropertyResult, Violation, evaluate_constants
+from .section import Choices, Range, Varied
+
+__all__ = [
+    "AutomatonBuilder",
+    "Builder",
+    "Counterexample",
+    "Run",
+    "SearchResult",
+    "SpecBuilder",
+    "clear_cache",
+    "format_value",
+    "reproduce_command",
+    "run_example",
+    "search_property",
+    "strategy_for",
+]
+
+#: Drawn values: ``{(group, name): value}`` with group ``parameters``, ``initial`` or ``plugin``.
+Values = dict[tuple[str, str], Any]
+
+
+class Builder(Protocol):
+    """Builds the automaton and simulation options for one set of drawn values."""
+
+    def build(self, values: Values) -> tuple[HybridAutomaton, SimulationOptions]: ...
+
+    def cache_key(self) -> Any: ...
+
+
+def format_value(value: Any) -> str:
+    """A ``--set`` value that reads back exactly (floats by ``repr``)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+@dataclass(frozen=True)
+class SpecBuilder:
+    """Loads ``path`` with the drawn values as ``--set`` overrides (after ``overrides``), exactly
+    as ``hybrid simulate PATH --set NAME=VALUE ...`` does. Picklable."""
+
+    path: str
+    overrides: tuple[tuple[str, str], ...] = ()
+    t_end: float | None = None
+
+    def build(self, values: Values) -> tuple[HybridAutomaton, SimulationOptions]:
+        from ..spec import load_spec
+
+        ov: dict[str, Any] = dict(self.overrides)
+        for (_group, name), value in values.items():
+            ov[name] = format_value(value)
+        spec = load_spec(self.path, overrides=ov, t_end=self.t_end)
+        return spec.automaton, spec.options
+
+    def cache_key(self) -> Any:
+        return ("spec", self.path, self.overrides, self.t_end)
+
+
+@dataclass(frozen=True, eq=False)
+class AutomatonBuilder:
+    """Varies an automaton built in Python: ``parameters`` and ``initial`` values are replaced
+    with :meth:`HybridAutomaton.with_changes`; ``plugin`` paths are not supported."""
+
+    automaton: HybridAutomaton
+    options: SimulationOptions = field(default_factory=SimulationOptions)
+
+    def build(self, values: Values) -> tuple[HybridAutomaton, SimulationOptions]:
+        params = dict(self.automaton.parameters)
+        state = dict(self.automaton.initial_state)
+        for (group, name), value in values.items():
+            if group == "parameters":
+                params[name] = float(value)
+            elif group == "initial":
+                state[name] = float(value)
+            else:
+                raise SimulationError(f"cannot vary {group} path {name!r} of an automaton built in Python")
+        return self.automaton.with_changes(parameters=params, initial_state=state), self.options
+
+    def cache_key(self) -> Any:
+        return ("automaton", id(self))
+
+
+@dataclass(frozen=True)
+class Run:
+    """One simulated example (or the error that prevented it)."""
+
+    automaton: HybridAutomaton | None
+    compiled: CompiledAutomaton | None
+    trajectory: Trajectory | None
+    constants: dict[str, float]
+    error: str | None = None
+    t0: float = 0.0
+
+
+_CACHE: OrderedDict[Any, Run] = OrderedDict()
+_CACHE_SIZE = 256
+
+
+def clear_cache() -> None:
+    """Forget every cached run of this process."""
+    _CACHE.clear()
+
+
+def run_example(builder: Builder, values: Values, constants: Mapping[str, str | float] | None = None) -> Run:
+    """Build and simulate one example (cached per process)."""
+    key = (builder.cache_key(), tuple(sorted(values.items())), tuple(sorted((constants or {}).items())))
+    hit = _CACHE.get(key)
+    if hit is not None:
+        _CACHE.move_to_end(key)
+        return hit
+    run: Run
+    automaton: HybridAutomaton | None = None
+    try:
+        automaton, options = builder.build(values)
+        ca = CompiledAutomaton(automaton)
+        consts = evaluate_constants(constants or {}, automaton, ca, options.t0)
+        traj = simulate(automaton, options)
+        run = Run(automaton, ca, traj, consts, None, options.t0)
+    except HybridAutomatonError as exc:
+        run = Run(automaton, None, None, {}, f"{type(exc).__name__}: {exc}")
+    _CACHE[key] = run
+    while len(_CACHE) > _CACHE_SIZE:
+        _CACHE.popitem(last=False)
+    return run
+
+
+def check_run(prop: Property, run: Run) -> PropertyResult:
+    """``prop`` on ``run``; a run that could not be built or simulated is a violation."""
+    if run.trajectory is None or run.compiled is None:
+        loc = run.automaton.initial_location if run.automaton is not None else ""
+        return PropertyResult(prop.name, False, Violation(run.t0, loc, None, f"run failed: {run.error}"))
+    return prop.check(run.trajectory, run.compiled, run.constants)
+
+
+@dataclass(frozen=True)
+class Counterexample:
+    """The minimal failing example: its values by group and the violation."""
+
+    parameters: dict[str, Any]
+    initial: dict[str, Any]
+    plugin: dict[str, Any]
+    violation: Violation
+
+    @property
+    def overrides(self) -> dict[str, Any]:
+        return {**self.parameters, **self.initial, **self.plugin}
+
+    def to_dict(self) -> dict[str, Any]:
+        v = self.violation
+        out: dict[str, Any] = {
+            "parameters": dict(self.parameters),
+            "initial": dict(self.initial),
+            "t": v.t,
+            "location": v.location,
+            "value": v.value if v.value is None or math.isfinite(v.value) else str(v.value),
+            "message": v.message,
+            "j": v.j,
+            "state": dict(v.state),
+        }
+        if self.plugin:
+            out["plugin"] = dict(self.plugin)
+        return out
+
+
+@dataclass(frozen=True)
+class SearchResult:
+    """Verdict of one property: ``examples`` counts the examples drawn up to and including the
+    first failure (all of them when it holds), ``shrinks`` the runs hypothesis made shrinking."""
+
+    name: str
+    kind: str
+    holds: bool
+    examples: int
+    shrinks: int = 0
+    counterexample: Counterexample | None = None
+
+
+def strategy_for(domain: Range | Choices) -> st.SearchStrategy[Any]:
+    """``floats(low, high)`` for a range, ``sampled_from`` for choices."""
+    if isinstance(domain, Range):
+        return st.floats(domain.low, domain.high, allow_nan=False, allow_infinity=False)
+    return st.sampled_from(list(domain.values))
+
+
+class _Found(Exception):
+    def __init__(self, values: Values, result: PropertyResult) -> None:
+        super().__init__(result.violation.message if result.violation else "violated")
+        self.values = values
+        self.result = result
+
+
+@contextlib.contextmanager
+def _no_local_constants() -> Iterator[None]:
+    """Keep hypothesis from mixing constants of the caller's loaded modules into the drawn
+    values (hypothesis >= 6.131 scans every non-installed module in ``sys.modules``): the pool
+    would depend on which modules a process happened to import, and a search in a worker
+    process would draw other examples than the same search in the ``hybrid`` process."""
+    try:
+        from hypothesis.internal.conjecture import providers
+    except ImportError:  # pragma: no cover - other hypothesis layouts
+        yield
+        return
+    getter = getattr(providers, "_get_local_constants", None)
+    cache = getattr(providers, "CONSTANTS_CACHE", None)
+    if getter is None or not hasattr(providers, "Constants"):  # pragma: no cover
+        yield
+        return
+    empty = providers.Constants()
+    providers._get_local_constants = lambda: empty
+    if cache is not None:
+        cache.cache.clear()
+    try:
+        yield
+    finally:
+        providers._get_local_constants = getter
+        if cache is not None:
+            cache.cache.clear()
+
+
+def _settings(examples: int) -> settings:
+    return settings(
+        settings.get_profile("default"),
+        max_examples=examples,
+        database=None,
+        deadline=None,
+        derandomize=False,
+        phases=(Phase.explicit, Phase.generate, Phase.shrink),
+        suppress_health_check=list(HealthCheck),
+        verbosity=Verbosity.quiet,
+        report_multiple_bugs=False,
+        print_blob=False,
+    )
+
+
+def search_property(
+    prop: Property,
+    builder: Builder,
+    varied: Sequence[Varied],
+    *,
+    examples: int,
+    seed: int,
+    constants: Mapping[str, str | float] | None = None,
+    progress: Callable[[], None] | None = None,
+) -> SearchResult:
+    """Search up to ``examples`` drawn examples for a violation of ``prop``; shrink it."""
+    keys = [(v.group, v.name) for v in varied]
+    strategy = st.fixed_dictionaries({f"{g}\x00{n}": strategy_for(v.domain) for (g, n), v in zip(keys, varied,
+                                                                                                 strict=True)})
+    counts = {"calls": 0, "first": 0}
+
+    def body(drawn: dict[str, Any]) -> None:
+        counts["calls"] += 1
+        values: Values = {tuple(k.split("\x00", 1)): v for k, v in drawn.items()}  # type: ignore[misc]
+        result = check_run(prop, run_example(builder, values, constants))
+        if progress is not None and not counts["first"]:
+            progress()
+        if not result.holds:
+            if not counts["first"]:
+                counts["first"] = counts["calls"]
+            raise _Found(values, result)
+
+    test = _settings(examples)(hypothesis_seed(seed)(given(strategy)(body)))
+    try:
+        with _no_local_constants():
+            test()
+    except _Found as found:
+        assert found.result.violation is not None
+        groups: dict[str, dict[str, Any]] = {"parameters": {}, "initial": {}, "plugin": {}}
+        for (group, name), value in found.values.items():
+            groups[group][name] = value
+        cx = Counterexample(groups["parameters"], groups["initial"], groups["plugin"], found.result.violation)
+        shrinks = counts["calls"] - counts["first"]
+        return SearchResult(prop.name, prop.kind, False, counts["first"], shrinks, cx)
+    return SearchResult(prop.name, prop.kind, True, counts["calls"])
+
+
+def reproduce_command(spec_path: str, overrides: Mapping[str, Any], extra: Sequence[str] = ()) -> str:
+    """``hybrid simulate SPEC --set NAME=VALUE ...`` (shell-quoted)."""
+    parts = ["hybrid", "simulate", spec_path, *extra]
+    for name, value in overrides.items():
+        parts += ["--set", f"{name}={format_value(value)}"]
+    return " ".join(shlex.quote(p) for p in parts)

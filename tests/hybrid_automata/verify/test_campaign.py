@@ -1,0 +1,37 @@
+"""Campaigns: work units independent of --jobs, spawn-safe, same verdicts in parallel."""
+
+from __future__ import annotations
+
+import pickle
+from pathlib import Path
+
+from conftest import X_CRITICAL
+from hybrid_automata.verify import load_plan, make_units, report_dict, run_campaign, run_unit
+
+
+def test_units_depend_on_examples_and_batches_only(mixed_spec: Path) -> None:
+    plan = load_plan(str(mixed_spec))
+    units = make_units(plan, 10, 7)
+    assert [u.examples for u in units] == [3, 3, 3, 1]
+    assert [u.seed for u in units] == [7, 1_000_010, 2_000_013, 3_000_016]
+    assert [u.examples for u in make_units(plan, 10, 7, batch_size=10)] == [10]
+    assert pickle.loads(pickle.dumps(units[0])) == units[0]
+
+
+def test_run_unit_searches_every_property(mixed_spec: Path) -> None:
+    plan = load_plan(str(mixed_spec))
+    (unit,) = make_units(plan, 6, 0, batch_size=6)
+    results = run_unit(unit)
+    assert [r.name for r in results] == [p.name for p in plan.properties]
+    assert [r.holds for r in results] == [True, True, True, False]
+
+
+def test_jobs_2_gives_the_verdicts_of_jobs_1(mixed_spec: Path) -> None:
+    plan = load_plan(str(mixed_spec))
+    serial = run_campaign(plan, examples=12, seed=4, jobs=1)
+    parallel = run_campaign(plan, examples=12, seed=4, jobs=2)
+    assert [v.holds for v in serial.verdicts] == [True, True, True, False]
+    # not only the verdicts: the whole report (examples, counterexamples, shrinks) is identical
+    assert report_dict(parallel) == report_dict(serial)
+    cx = serial.verdicts[-1].to_dict()["counterexample"]
+    assert X_CRITICAL < cx["initial"]["x"] <= 3.0
