@@ -39,6 +39,7 @@ __all__ = [
     "load_robot_document",
     "load_robot_section",
     "parse_robot_document",
+    "robot_document_from_data",
 ]
 
 Path = tuple[str | int, ...]
@@ -51,6 +52,9 @@ class StateSpec(BaseModel):
 
     secondary: list[str] = Field(min_length=1)
     vicinity: dict[str, float] = Field(default_factory=dict)
+    label: str | None = Field(
+        default=None, description="label of the automaton edges entering this state (e.g. β)"
+    )
 
 
 @dataclass(frozen=True)
@@ -186,8 +190,21 @@ def parse_robot_document(text: str, filename: str = "<string>") -> RobotDocument
                         ) from exc
     if not isinstance(data, dict):
         raise SpecError([_locate(filename, root, (), "a spec file is a mapping")])
+    document, problems = robot_document_from_data(data, filename)
+    if problems:
+        raise SpecError([_locate(filename, root, p, m) for p, m in problems])
+    assert document is not None
+    return document
+
+
+def robot_document_from_data(data: Mapping[str, Any], filename: str = "<string>"
+                             ) -> tuple[RobotDocument | None, list[tuple[Path, str]]]:
+    """Validate the ``robot:`` and ``states:`` sections of plain ``data``.
+
+    Returns the document (``None`` when invalid) and the problems as ``(path, message)``.
+    """
     if "robot" not in data:
-        raise SpecError([_locate(filename, root, (), "missing required section 'robot'")])
+        return None, [((), "missing required section 'robot'")]
     problems: list[tuple[Path, str]] = []
     section: RobotSection | None = None
     try:
@@ -222,14 +239,16 @@ def parse_robot_document(text: str, filename: str = "<string>") -> RobotDocument
         problems.append((("robot",), "no initial kinematic state: give "
                          "robot.initial_secondary or at least one entry in states"))
     if problems:
-        raise SpecError([_locate(filename, root, p, m) for p, m in problems])
+        return None, problems
     assert section is not None
     chain = PlanarChain.from_section(section)
     initial = (tuple(section.initial_secondary) if section.initial_secondary is not None
                else tuple(next(iter(states.values())).secondary))
     name = data.get("name")
     return RobotDocument(filename, str(name) if name is not None else None, chain, initial,
-                         states)
+                         states), []
+
+
 
 
 def load_robot_document(path: str | FilePath) -> RobotDocument:

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
-from sa_strategies import chains_and_postures
+from .sa_strategies import chains_and_postures
 
 from hybrid_automata.errors import HybridAutomatonError
 from singularity_avoidance.chain import PlanarChain

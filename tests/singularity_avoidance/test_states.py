@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import sympy as sp
 from hypothesis import given, settings
-from sa_strategies import chains_and_postures
+from .sa_strategies import chains_and_postures
 
 from singularity_avoidance.chain import PlanarChain, UnknownJointError
 from singularity_avoidance.davies import SingularSecondaryError

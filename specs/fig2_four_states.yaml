@@ -1,0 +1,1 @@
+../src/singularity_avoidance/case_studies/fig2_four_states.yaml

@@ -1,0 +1,1 @@
+../src/singularity_avoidance/case_studies/fig3_three_states.yaml
