@@ -51,6 +51,10 @@ __all__ = ["SOLVE_IVP_METHODS", "SimulationOptions", "simulate"]
 
 SOLVE_IVP_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
 
+#: Euler: an invariant violated by a jump's overshoot is tolerated while the flow brings it
+#: back within this many steps (see ``_Runner._euler_reenters``).
+_EULER_REENTRY_STEPS = 10
+
 
 @dataclass(frozen=True)
 class SimulationOptions:
@@ -104,13 +108,17 @@ class SimulationOptions:
         return d
 
 
+#: Flow segments in a row that may end without advancing time before the run is stopped.
+_MAX_STALLS = 50
+
+
 class _Stop(Exception):
     """Raised from inside the integrator to end the run with a cause."""
 
     def __init__(self, cause: str, t: float, message: str) -> None:
         super().__init__(message)
         self.cause = cause
-        self.t = t
+        self.t = float(t)
         self.message = message
 
 
@@ -122,6 +130,8 @@ class _Event:
     atom: Atom
     role: str  # "guard" | "invariant" | "rearm"
     direction: float
+    offset: float = 0.0  # hysteresis: the event function is s + offset (or |s| + offset)
+    absolute: bool = False
 
 
 class _Runner:
@@ -186,7 +196,9 @@ class _Runner:
         except _Stop:
             raise
         except HybridAutomatonError as exc:
-            raise _Stop("solver_failure", t, f"location {loc.name!r}: {exc}") from None
+            prefix = f"location {loc.name!r}: "
+            msg = str(exc) if str(exc).startswith(prefix) else prefix + str(exc)
+            raise _Stop("solver_failure", t, msg) from None
         except (np.linalg.LinAlgError, ArithmeticError) as exc:
             raise _Stop(
                 "solver_failure", t, f"location {loc.name!r}: flow failed at t={t:.12g}: {exc}"
@@ -256,28 +268,63 @@ class _Runner:
 
     # -- continuous phase -----------------------------------------------------------------
     def _events(self, loc: CompiledLocation, t: float, y: FloatArray) -> list[_Event]:
+        """The event functions of one flow segment starting at ``(t, y)``.
+
+        An atom that starts on its boundary (``|s| <= event_tol``) would make the solver
+        report a crossing at the very start. Such atoms get a hysteresis offset instead:
+        a guard atom that already holds there is re-armed only once ``s`` has dropped below
+        ``-event_tol``; one that is stationary on its boundary fires only once ``s`` exceeds
+        ``+event_tol``; an invariant atom stationary on its boundary fails once ``s`` is below
+        ``-event_tol``. Atoms moving away from their event side need no offset.
+        """
         events: list[_Event] = []
+        tol = self.opt.event_tol
         truth = self._after_truth(loc, t, y)
-        seen: set[tuple[int, str]] = set()
+        scope = Scope(loc, t, y)
+        dy_holder: list[FloatArray] = []
+
+        def slope(atom: Atom, s: float) -> float:
+            if not dy_holder:
+                dy_holder.append(self._rhs(loc, t, y))
+            h = 1e-7 * max(1.0, abs(t))
+            return (loc.atom_value(atom, t + h, y + h * dy_holder[0]) - s) / h
+
+        seen: set[int] = set()
         for _, edge in loc.edges:
             for atom in condition_atoms(edge.guard):
-                key = (id(atom), "guard")
-                if key in seen:
+                if id(atom) in seen:
                     continue
-                seen.add(key)
+                seen.add(id(atom))
+                s = loc.atom_value(atom, t, y, scope)
+                on_boundary = abs(s) <= tol
                 if atom.kind in ("eq", "ne"):
-                    events.append(_Event(atom, "guard", 0.0))
-                    continue
-                s = loc.atom_value(atom, t, y)
-                if abs(s) <= self.opt.event_tol and truth(atom):
-                    # Starts on its boundary already moving into the true side: it has
-                    # crossed; watch for it to come back before arming it again.
-                    events.append(_Event(atom, "rearm", -1.0))
-                else:
+                    # Leaving the boundary band, or crossing zero in either direction.
+                    events.append(
+                        _Event(atom, "guard", 1.0, -tol, absolute=True)
+                        if on_boundary
+                        else _Event(atom, "guard", 0.0)
+                    )
+                elif not on_boundary:
                     events.append(_Event(atom, "guard", 1.0))
+                elif truth(atom):
+                    # Has just crossed into its true side (or rests on it): watch for it to
+                    # come back before arming it again.
+                    events.append(_Event(atom, "rearm", -1.0, tol))
+                elif slope(atom, s) < -tol:
+                    events.append(_Event(atom, "guard", 1.0))
+                else:
+                    events.append(_Event(atom, "guard", 1.0, -tol))
         for atom in loc.invariant_atoms:
+            s = loc.atom_value(atom, t, y, scope)
+            on_boundary = abs(s) <= tol
             if atom.kind in ("eq", "ne"):
-                events.append(_Event(atom, "invariant", 0.0))
+                events.append(
+                    _Event(atom, "invariant", 1.0, -tol, absolute=True)
+                    if on_boundary
+                    else _Event(atom, "invariant", 0.0)
+                )
+            elif on_boundary and abs(slope(atom, s)) <= tol:
+                events.append(_Event(atom, "invariant", -1.0, tol))
             else:
                 events.append(_Event(atom, "invariant", -1.0))
         return events
@@ -290,7 +337,8 @@ class _Runner:
 
         def make(ev: _Event) -> Callable[[float, FloatArray], float]:
             def g(tt: float, yy: FloatArray) -> float:
-                return loc.atom_value(ev.atom, tt, yy)
+                value = loc.atom_value(ev.atom, tt, yy)
+                return (abs(value) if ev.absolute else value) + ev.offset
 
             g.terminal = True  # type: ignore[attr-defined]
             g.direction = ev.direction  # type: ignore[attr-defined]
@@ -312,9 +360,11 @@ class _Runner:
         )
         if sol.status == -1:
             self._append(j, loc.name, sol.t, sol.y.T, sol.sol)
-            raise _Stop(
-                "solver_failure", float(sol.t[-1]), f"location {loc.name!r}: solve_ivp failed: {sol.message}"
-            )
+            t_fail, y_fail = float(sol.t[-1]), np.array(sol.y[:, -1], dtype=float)
+            blowup = self._blowup(loc, t_fail, y_fail)
+            if blowup is not None:
+                raise _Stop("non_finite", t_fail, f"location {loc.name!r}: {blowup} ({sol.message})")
+            raise _Stop("solver_failure", t_fail, f"location {loc.name!r}: solve_ivp failed: {sol.message}")
         t_stop = float(sol.t[-1])
         y_stop = np.array(sol.y[:, -1], dtype=float)
         # Crossings that hid between two steps (an even number of sign changes).
@@ -329,6 +379,23 @@ class _Runner:
             ys = np.vstack([ys[keep], y_stop])
         self._append(j, loc.name, ts, ys, sol.sol)
         return t_stop, y_stop
+
+    def _blowup(self, loc: CompiledLocation, t: float, y: FloatArray) -> str | None:
+        """Describe a finite-time blow-up at a solver failure, or ``None``.
+
+        The failure is a blow-up when the state evolves on a time scale
+        ``(1 + |y|) / |dy/dt|`` (max norms) below 1e6 floating-point spacings of ``t``: no
+        step the time axis can represent resolves it, so the state is escaping to infinity.
+        """
+        dy = self._rhs(loc, t, y)  # raises non_finite itself when dy is not finite
+        rate = float(np.max(np.abs(dy))) if dy.size else 0.0
+        scale = 1.0 + float(np.max(np.abs(y))) if y.size else 1.0
+        if rate > 0 and scale / rate < 1e6 * np.spacing(max(1.0, abs(t))):
+            return (
+                f"the state escapes to infinity near t={t:.12g} (|state| = {scale - 1:.3g}, "
+                f"|derivative| = {rate:.3g})"
+            )
+        return None
 
     def _scan_missed(
         self,
@@ -363,13 +430,20 @@ class _Runner:
                     lo, hi = float(grid[i]), float(grid[i + 1])
                     if lo <= t0 and abs(g0) <= self.opt.event_tol:
                         continue
-                    root = scipy.optimize.brentq(
-                        lambda tt, fn=fn: fn(tt, sol.sol(tt)),
-                        lo,
-                        hi,
-                        xtol=1e-14,
-                        rtol=4 * np.finfo(float).eps,
-                    )
+                    # The grid values come from a vectorised dense-output call; re-evaluated one
+                    # point at a time they can differ in the last bits, so a crossing that ends
+                    # exactly on zero may show no sign change: take the endpoint nearest zero.
+                    f_lo, f_hi = fn(lo, sol.sol(lo)), fn(hi, sol.sol(hi))
+                    if f_lo * f_hi > 0 or f_lo == 0 or f_hi == 0:
+                        root = lo if abs(f_lo) < abs(f_hi) else hi
+                    else:
+                        root = scipy.optimize.brentq(
+                            lambda tt, fn=fn: fn(tt, sol.sol(tt)),
+                            lo,
+                            hi,
+                            xtol=1e-14,
+                            rtol=4 * np.finfo(float).eps,
+                        )
                     if root < t_stop - 1e-12 * max(1.0, abs(t_stop)) and (
                         earliest is None or root < earliest
                     ):
@@ -417,6 +491,8 @@ class _Runner:
                 h = min(dt, t_end - t)
                 y = y + h * self._rhs(loc, t, y)
                 t = t + h
+                if t_end - t <= 1e-12 * max(1.0, abs(t_end)):
+                    t = float(t_end)  # no sliver step (and no endless loop) from rounding of t
                 ts.append(t)
                 ys.append(y.copy())
                 if not np.all(np.isfinite(y)):
@@ -431,6 +507,32 @@ class _Runner:
             self._append(j, loc.name, np.array(ts), np.array(ys), None)
         return t, y
 
+    def _euler_reenters(self, loc: CompiledLocation, t: float, y: FloatArray) -> bool:
+        """Euler only: whether the flow from ``(t, y)`` re-enters the invariant soon.
+
+        Euler checks guards once per step, so a jump may leave the state a little past the
+        boundary (e.g. a bouncing ball slightly below the floor, moving up); that is a
+        discretisation artefact, not blocking. A violated atom is tolerated when its signed
+        function increases and, at that rate, returns to zero within
+        ``_EULER_REENTRY_STEPS`` steps.
+        """
+        if self.opt.method != "Euler" or t >= self.opt.t_end:
+            return False
+        truth = self._after_truth(loc, t, y)
+        dy = self._rhs(loc, t, y)
+        h = 1e-7 * max(1.0, abs(t))
+
+        def recovering(atom: Atom) -> bool:
+            if truth(atom):
+                return True
+            if atom.kind not in ("ge", "gt"):
+                return False
+            s = loc.atom_value(atom, t, y)
+            rate = (loc.atom_value(atom, t + h, y + h * dy) - s) / h
+            return rate > 0 and -s <= _EULER_REENTRY_STEPS * self.opt.euler_dt * rate
+
+        return evaluate_condition(loc.invariant, recovering)
+
     # -- main loop ------------------------------------------------------------------------
     def run(self) -> Trajectory:
         m, opt = self.m, self.opt
@@ -439,6 +541,7 @@ class _Runner:
         loc_name = m.initial_location
         started = _time.perf_counter()
         termination: Termination | None = None
+        stalled = 0
         self._append(0, loc_name, np.array([t]), y.reshape(1, -1), None)
         try:
             while True:
@@ -458,7 +561,7 @@ class _Runner:
                         termination = Termination("zeno", t, loc_name, zeno)
                         break
                     continue
-                if not self._invariant_ok(loc, t, y):
+                if not self._invariant_ok(loc, t, y) and not self._euler_reenters(loc, t, y):
                     failing = [a.text for a in loc.invariant_atoms if not self._after_truth(loc, t, y)(a)]
                     termination = Termination(
                         "blocked",
@@ -471,10 +574,19 @@ class _Runner:
                 if t >= opt.t_end:
                     termination = Termination("t_end", t, loc_name, f"reached t_end={opt.t_end:g}")
                     break
+                t_before = t
                 if opt.method == "Euler":
                     t, y = self._euler(loc, t, y, j)
                 else:
                     t, y = self._integrate(loc, t, y, j)
+                stalled = stalled + 1 if t - t_before <= 1e-12 * max(1.0, abs(t)) else 0
+                if stalled > _MAX_STALLS:
+                    raise _Stop(
+                        "solver_failure",
+                        t,
+                        f"location {loc_name!r}: no progress at t={t:.12g}: events keep firing at the "
+                        "same instant without enabling an edge",
+                    )
                 if not np.all(np.isfinite(y)):
                     raise _Stop("non_finite", t, f"location {loc_name!r}: state is not finite at t={t:.12g}")
                 if self.progress is not None:

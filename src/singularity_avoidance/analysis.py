@@ -111,15 +111,48 @@ class RunAnalysis:
         }
 
 
+def _samples(
+    trajectory: Trajectory, per_segment: int, max_points: int
+) -> tuple[FloatArray, NDArray[np.int64], FloatArray, list[str]]:
+    """Integrator points (at most ``max_points`` a segment, evenly strided, ends kept) plus
+    ``per_segment`` uniformly spaced dense-output points per segment, in hybrid-time order."""
+    t_all: list[float] = []
+    j_all: list[int] = []
+    y_all: list[FloatArray] = []
+    l_all: list[str] = []
+    for seg in trajectory.segments:
+        pts = seg.ts
+        if len(pts) > max_points:
+            stride = int(np.ceil(len(pts) / max_points))
+            pts = np.union1d(pts[::stride], pts[-1:])
+        if seg.t_end > seg.t_start:
+            grid = np.union1d(pts, np.linspace(seg.t_start, seg.t_end, per_segment))
+        else:
+            grid = pts[:1]
+        for tt in grid:
+            t_all.append(float(tt))
+            j_all.append(seg.j)
+            y_all.append(seg.state_at(float(tt)))
+            l_all.append(seg.location)
+    return np.array(t_all), np.array(j_all, dtype=np.int64), np.array(y_all), l_all
+
+
 def analyse(
-    automaton: HybridAutomaton, trajectory: Trajectory, scenario: str, per_segment: int = 400
+    automaton: HybridAutomaton,
+    trajectory: Trajectory,
+    scenario: str,
+    per_segment: int = 400,
+    max_points: int = 1500,
 ) -> RunAnalysis:
-    """Sample ``trajectory`` densely and compute the run's metrics."""
+    """Sample ``trajectory`` densely and compute the run's metrics.
+
+    Long fixed-step segments are strided to ``max_points`` integrator points, so the maxima
+    reported for a fixed-step run are taken over that subset of its steps."""
     cs = case_study_of(automaton)
     dyn = _Dynamics(cs)
     ca = CompiledAutomaton(automaton)
     n = cs.chain.n
-    t, j, ys, locs = trajectory.dense_points(per_segment)
+    t, j, ys, locs = _samples(trajectory, per_segment, max_points)
     states = tuple(cs.states)
     q = ys[:, :n]
     qdot = np.array([dyn.joint_rates(loc, float(tt), yy) for tt, yy, loc in zip(t, ys, locs, strict=True)])
