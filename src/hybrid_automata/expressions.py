@@ -90,10 +90,10 @@ _BINOPS: dict[type[ast.operator], Callable[[Any, Any], Any]] = {
 }
 
 _OPERATOR_HINTS: dict[type[ast.AST], str] = {
-    ast.BitXor: "'^' is not a power: use '**'",
-    ast.BitAnd: "use 'and' instead of '&'",
-    ast.BitOr: "use 'or' instead of '|'",
-    ast.Invert: "use 'not' instead of '~'",
+    ast.BitXor: "the operator '^' (it is not a power: use '**')",
+    ast.BitAnd: "the operator '&' (use 'and')",
+    ast.BitOr: "the operator '|' (use 'or')",
+    ast.Invert: "the operator '~' (use 'not')",
 }
 
 AtomKind = Literal["ge", "gt", "eq", "ne"]
@@ -155,11 +155,15 @@ class Atom:
         return Atom(self.s, _NEGATED[self.kind], f"not ({self.text})")
 
     def holds(self, value: float, tol: float = 0.0) -> bool:
-        """Whether the atom holds when ``s == value``; ``tol`` widens the boundary."""
+        """Whether the atom holds when ``s == value``; ``tol`` widens the boundary.
+
+        ``ge``/``gt`` hold for ``s >= -tol`` / ``s > -tol`` (``tol = 0``: the exact test),
+        ``eq`` for ``|s| <= tol``; ``ne`` keeps its strict form ``|s| > tol``.
+        """
         if self.kind == "ge":
             return value >= -tol
         if self.kind == "gt":
-            return value > tol
+            return value > -tol
         if self.kind == "eq":
             return abs(value) <= tol
         return abs(value) > tol
@@ -260,6 +264,11 @@ class _Translator:
                 hint = _OPERATOR_HINTS.get(type(node.op), f"the operator {type(node.op).__name__}")
                 raise self.forbidden(node, hint)
             left, right = self.number(node.left), self.number(node.right)
+            if isinstance(node.op, ast.Pow) and left.is_Number and right.is_Number and left != 0:
+                # sympy evaluates numeric powers exactly: 10**10**10 would never finish.
+                digits = abs(float(right)) * abs(math.log10(abs(float(left))))
+                if not digits <= 308:
+                    raise self.forbidden(node, "a power outside the floating-point range")
             return sympy.sympify(op(left, right))
         if isinstance(node, ast.UnaryOp):
             if isinstance(node.op, ast.USub):
@@ -294,6 +303,8 @@ class _Translator:
         if not isinstance(node.func, ast.Name):
             raise self.forbidden(node.func, "calling anything but a plain function name")
         fname = node.func.id
+        if fname.startswith("_"):
+            raise self.forbidden(node.func, f"the name {fname!r} (names may not start with '_')")
         if fname not in FUNCTIONS:
             raise UnknownFunctionError(
                 f"{self._prefix()}expression {self.text!r}: unknown function {fname!r}; "
@@ -433,7 +444,7 @@ def parse_expression(
         if not math.isfinite(text):
             raise ExpressionSyntaxError(f"{where + ': ' if where else ''}non-finite number {text!r}")
         return Expression(repr(text), sympy.Float(text) if isinstance(text, float) else sympy.Integer(text))
-    stripped = text.strip()
+    stripped = text.strip() if isinstance(text, str) else text
     node = _parse(stripped, where)
     tr = _Translator(stripped, None if known is None else {k: "" for k in known}, where)
     sym = tr.number(node)
@@ -441,6 +452,15 @@ def parse_expression(
         raise ExpressionError(
             f"{where + ': ' if where else ''}expression {text!r} is undefined (division by zero?)"
         )
+    if not sym.free_symbols:
+        try:
+            value = complex(sym.evalf())
+        except (TypeError, ValueError, OverflowError):
+            value = complex(math.nan)
+        if value.imag != 0 or not math.isfinite(value.real):
+            raise ExpressionError(
+                f"{where + ': ' if where else ''}expression {text!r} is not a finite real number"
+            )
     return Expression(stripped, sym)
 
 
@@ -453,7 +473,7 @@ def parse_condition(text: str | bool, known: Iterable[str] | None = None, where:
     """
     if isinstance(text, bool):
         return And(()) if text else Or(())
-    stripped = text.strip()
+    stripped = text.strip() if isinstance(text, str) else text
     node = _parse(stripped, where)
     tr = _Translator(stripped, None if known is None else {k: "" for k in known}, where)
     return tr.condition(node)

@@ -312,18 +312,19 @@ def _check_identifier(kind: str, name: str) -> None:
         raise DuplicateNameError(f"{kind} name {name!r} is reserved (reserved names: {known_list(RESERVED)})")
 
 
-def _check_names(expr: Expression, allowed: set[str], where: str) -> None:
+def _check_names(expr: Expression, allowed: set[str], where: str, text: str | None = None) -> None:
     unknown = sorted(expr.names - allowed - {"t"})
     if unknown:
         raise UnknownVariableError(
-            f"{where}: expression {expr.text!r} uses unknown name {unknown[0]!r}; "
-            f"known names: {known_list(allowed | {'t'})}"
+            f"{where}: expression {(text if text is not None else expr.text)!r} uses unknown name "
+            f"{unknown[0]!r}; known names: {known_list(allowed | {'t'})}"
         )
 
 
 def _check_condition(cond: Condition, allowed: set[str], where: str) -> None:
     for atom in condition_atoms(cond):
-        _check_names(atom.s, allowed, where)
+        # Name the comparison as written (the atom's text), not its signed function.
+        _check_names(atom.s, allowed, where, atom.text)
 
 
 def _validate(m: HybridAutomaton) -> None:
@@ -350,7 +351,8 @@ def _validate(m: HybridAutomaton) -> None:
     ):
         for n in names:
             if n in owner:
-                raise DuplicateNameError(f"name {n!r} is both a {owner[n]} and a {kind}")
+                article = "an" if kind[0] in "aeiou" else "a"
+                raise DuplicateNameError(f"name {n!r} is both a {owner[n]} and {article} {kind}")
             owner[n] = kind
     for p, pv in m.parameters.items():
         if not math.isfinite(pv):

@@ -29,6 +29,9 @@ from .model import (
 
 __all__ = ["CompiledAutomaton", "CompiledExpression", "CompiledLocation", "Scope"]
 
+#: Largest residual |g_i(t, x, z)| accepted as a solution of implicit algebraic equations.
+_IMPLICIT_RESIDUAL_TOL = 1e-9
+
 
 class CompiledExpression:
     """An :class:`Expression` with parameters substituted, callable on a :class:`Scope`."""
@@ -131,11 +134,18 @@ class CompiledLocation:
                 sub._cache[n] = float(v)
             return np.array([r(sub) for r in self._implicit_res])
 
-        sol = scipy.optimize.root(residual, self._implicit_guess, method="hybr", tol=1e-12)
-        if not sol.success or not np.all(np.isfinite(sol.x)):
+        # Judge a solve by its residual, not by ``success``: MINPACK may report success at a
+        # non-root (a minimum of |g|) and failure at an exact root; retry from the model's guess.
+        for guess in (self._implicit_guess, np.array(self._implicit.guess, dtype=float)):
+            sol = scipy.optimize.root(residual, guess, method="hybr", tol=1e-12)
+            fun = np.asarray(sol.fun, dtype=float)
+            if np.all(np.isfinite(sol.x)) and np.all(np.abs(fun) <= _IMPLICIT_RESIDUAL_TOL):
+                break
+        else:
             raise SimulationError(
                 f"location {self.name!r}: implicit algebraic equations for "
-                f"{', '.join(unknowns)} have no solution at t={scope.t:.9g} ({sol.message})"
+                f"{', '.join(unknowns)} have no solution at t={scope.t:.9g} (residual "
+                f"{float(np.max(np.abs(fun))):.3g} > {_IMPLICIT_RESIDUAL_TOL:g}; {sol.message})"
             )
         self._implicit_guess = np.array(sol.x, dtype=float)
         for n, v in zip(unknowns, sol.x, strict=True):

@@ -262,8 +262,14 @@ class _Dynamics:
         man = cfg.maneuver
         rec = cfg.recovery
         scaled = set(self.names) if man.alpha_joints is None else set(man.alpha_joints)
-        recovering = self.cs.is_constant(target) and rec.mode == "posture"
+        recovering = self.cs.is_constant(target) and rec.mode != "hold"
         initial = self.cs.posture
+        goals: dict[str, float] = {}
+        if recovering and rec.mode == "home":
+            home = rec.joints if rec.joints is not None else [self.names[j] for j in self.pri_idx[target]]
+            goals = {name: initial[self.names.index(name)] for name in home}
+        elif recovering:
+            goals = dict(rec.posture)
 
         def reset(t: float, y: FloatArray) -> FloatArray:
             q = y[: self.n]
@@ -280,16 +286,12 @@ class _Dynamics:
             for j in self.pri_idx[target]:
                 name = self.names[j]
                 newly_primary = j in self.sec_idx[source]
-                if recovering and name in rec.posture:
-                    goal = rec.posture[name]
-                    if rec.sign == "velocity":
-                        sgn = (
-                            math.copysign(1.0, rates[j])
-                            if abs(rates[j]) > 1e-12
-                            else math.copysign(1.0, q[j])
-                        )
+                if name in goals:
+                    goal = goals[name]
+                    if rec.mode == "posture" and rec.sign == "velocity":
+                        sgn = math.copysign(1.0, rates[j]) if abs(rates[j]) > 1e-12 else math.copysign(1.0, q[j])
                         goal = sgn * abs(goal)
-                    elif rec.sign == "initial":
+                    elif rec.mode == "posture" and rec.sign == "initial":
                         goal = math.copysign(abs(goal), initial[j])
                     plan = (t, q[j], rates[j], acc[j], goal, rec.duration)
                 elif newly_primary:

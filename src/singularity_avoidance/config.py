@@ -20,7 +20,7 @@ class ManeuverSpec(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    duration: float = Field(default=10.0, gt=0.0, description="default maneuver duration T (s)")
+    duration: float = Field(default=12.0, gt=0.0, description="default maneuver duration T (s)")
     durations: dict[str, float] = Field(
         default_factory=dict, description="per-joint maneuver durations (s), overriding `duration`"
     )
@@ -42,24 +42,30 @@ class ManeuverSpec(BaseModel):
 
 
 class RecoverySpec(BaseModel):
-    """What the arm does in a state whose determinant is constant (type 3, e.g. q3).
+    """What the arm does on entering a state whose determinant is constant (type 3, e.g. q3).
 
     There every arm joint is primary and the base carries the end-effector, so the arm is free
-    to change posture. ``mode``:
+    to change posture. Read literally, eq. 9 leaves it where it is, and the automaton can never
+    return to q0 (DESIGN.md §1, known obstacles). ``mode``:
 
-    * ``hold``: the arm joints follow the ordinary eq. 9 maneuvers (the paper read literally);
-    * ``posture``: the joints listed in ``posture`` move by quintics of duration ``duration``
-      to the given values (the others follow eq. 9); ``sign: velocity`` takes each target's
-      sign from the joint's velocity at the switch (``initial``: from its initial value;
-      ``as_given``: no change).
+    * ``hold``: the newly primary joints follow the ordinary eq. 9 maneuvers (the literal
+      reading; joints already primary keep their maneuver);
+    * ``home``: the joints in ``joints`` (default: every joint that is primary in the type-3
+      state) move by quintics of ``duration`` back to their initial posture;
+    * ``posture``: the joints listed in ``posture`` move by quintics of ``duration`` to the given
+      values; ``sign: velocity`` takes each target's sign from the joint's velocity at the
+      switch (``initial``: from its initial value; ``as_given``: unchanged).
+
+    Every recovery quintic starts from the joint's current position, velocity and acceleration.
     """
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    mode: Literal["hold", "posture"] = "posture"
-    posture: dict[str, float] = Field(default_factory=lambda: {"q2": 1.5707963267948966})
-    sign: Literal["velocity", "initial", "as_given"] = "velocity"
-    duration: float = Field(default=5.0, gt=0.0, description="recovery quintic duration (s)")
+    mode: Literal["hold", "home", "posture"] = "home"
+    joints: list[str] | None = Field(default=None, description="joints sent home (mode home)")
+    posture: dict[str, float] = Field(default_factory=dict, description="targets (mode posture)")
+    sign: Literal["velocity", "initial", "as_given"] = "as_given"
+    duration: float = Field(default=6.0, gt=0.0, description="recovery quintic duration (s)")
 
 
 class AvoidanceSpec(BaseModel):

@@ -84,6 +84,7 @@ def case_study_from_data(
         (("avoidance", "maneuver", "durations"), list(avoid.maneuver.durations)),
         (("avoidance", "maneuver", "alpha_joints"), list(avoid.maneuver.alpha_joints or [])),
         (("avoidance", "recovery", "posture"), list(avoid.recovery.posture)),
+        (("avoidance", "recovery", "joints"), list(avoid.recovery.joints or [])),
     ]
     for path, names in checks:
         for name in names:

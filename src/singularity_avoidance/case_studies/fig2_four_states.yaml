@@ -1,28 +1,65 @@
+# The case study of dos Santos, Bittencourt, Guenther & De Pieri, "Singularity Avoidance in
+# Redundant Robots Using Hybrid Automaton" (IEEE CCA 2006), §V.B: FOUR kinematic states,
+# the automaton of Fig. 2 (L = {q0, q1, q2, q3}). Expected (paper, Fig. 8): q0 -> q1 -> q2 -> ...
+#
+# Units: metres, radians, seconds. Every choice the paper leaves open is a field below and is
+# explained in docs/reconstruction.md; edit them here to rerun the study under another reading.
 name: four_states
-description: test
+description: >-
+  2P4R mobile manipulator (base x, y, phi; arm q1, q2, q3; a1 = 2.5 m, a2 = 2 m) tracking
+  2 m along x, a steady state, then 1.5 m along y while phi_e aligns to 0.52 rad, with the
+  singularity-avoidance automaton of Fig. 2 (kinematic states q0, q1, q2, q3).
 plugin: singularity_avoidance
+
 robot:
   joints:
-    - {name: x, type: prismatic, axis: [1, 0]}
-    - {name: y, type: prismatic, axis: [0, 1]}
-    - {name: phi, type: revolute}
-    - {name: q1, type: revolute}
-    - {name: q2, type: revolute, offset: 2.5}
-    - {name: q3, type: revolute, offset: 2.0}
-  end_effector: {offset: 0.0}
-  initial: {x: 1.0, y: 1.0, phi: 0.0, q1: 0.3, q2: 1.2, q3: -0.5}
+    - {name: x, type: prismatic, axis: [1, 0]}   # base, along the world x axis
+    - {name: y, type: prismatic, axis: [0, 1]}   # base, along the world y axis
+    - {name: phi, type: revolute}                # base rotation
+    - {name: q1, type: revolute}                 # arm joint 1, on the base rotation axis
+    - {name: q2, type: revolute, offset: 2.5}    # a1 = 2.5 m from q1
+    - {name: q3, type: revolute, offset: 2.0}    # a2 = 2.0 m from q2
+  end_effector: {offset: 0.0}                    # reference point on the q3 axis
+  # Open point: the initial arm posture. x0 = y0 = 1 m (paper). The arm starts "elbow
+  # negative" with gamma_0 = 1.40, gamma_1 = 1.39: q0 is valid and q1 is the best fallback.
+  initial: {x: 1.0, y: 1.0, phi: 0.0, q1: 1.64, q2: -1.39, q3: 0.79}
+  initial_secondary: [q1, q2, q3]
+
+# Kinematic states (§V): secondary joints, the singular-vicinity posture of gamma (eq. 7; the
+# joints not listed keep their initial value) and the label of the edges entering the state.
 states:
-  q0: {secondary: [q1, q2, q3], vicinity: {q2: 0.78}, label: β}
-  q1: {secondary: [y, q1, q3], vicinity: {phi: 0.0, q1: 0.5, q2: 0.0}, label: α}
-  q2: {secondary: [x, q1, q2], vicinity: {phi: 0.0, q1: 1.15}, label: θ}
-  q3: {secondary: [x, y, phi], label: π}
+  q0: {secondary: [q1, q2, q3], vicinity: {q2: 0.78}, label: β}                   # det = a1 a2 sin(q2)
+  q1: {secondary: [y, q1, q3], vicinity: {phi: 0.0, q1: 0.5, q2: 0.0}, label: α}  # (phi+q1) = (phi+q1+q2) = 0.5
+  q2: {secondary: [x, q1, q2], vicinity: {phi: 0.0, q1: 1.15}, label: θ}          # det = a1 cos(phi+q1)
+  q3: {secondary: [x, y, phi], label: π}                                          # det = 1
+
+# Open point: the task's timing and profile. Minimum-jerk (quintic) rest-to-rest moves.
 task:
-  duration: 25
+  duration: 25.0
   moves:
-    - {coordinate: xe, displacement: 2.0, start: 0, end: 10}
-    - {coordinate: ye, displacement: 1.5, start: 12.5, end: 22.5}
-    - {coordinate: phie, target: 0.52, start: 0, end: 25}
+    - {coordinate: xe, displacement: 2.0, start: 0.0, end: 10.0}     # 2 m along x
+    - {coordinate: ye, displacement: 1.5, start: 12.5, end: 22.5}    # after a steady state, 1.5 m along y
+    - {coordinate: phie, target: 0.52, start: 0.0, end: 25.0}        # phi_e aligns to 0.52 rad
+
 avoidance:
-  locations: [q0, q1, q2, q3]
-  maneuver: {duration: 10, alpha: source, alpha_joints: [q1, q2, q3]}
-simulation: {t_end: 25, rtol: 1.0e-10, atol: 1.0e-12}
+  locations: [q0, q1, q2, q3]      # Fig. 2
+  initial: q0
+  gamma_tol: 1.0                   # invariant gamma_i >= 1 in q0, q1, q2
+  gamma_saf: 2.2                   # leave q3 when the others' gammas sum to 2.2
+  clik_gain: 1.0                   # K of Psi*_e = Psi_e + K (xi_d - xi), 1/s
+  tie_break: [q0, q1, q2, q3]         # equal gammas: the first listed wins
+  maneuver:
+    duration: 12.0                 # open point: T of the eq. 9 quintic of a joint becoming primary
+    alpha: source                  # open point: alpha = 1/gamma of the state left, at the switch (= 1)
+    alpha_joints: [q1, q2, q3]     # the base joints keep their current position (paper, §V.A)
+  recovery:                        # open point: what the arm does in q3
+    mode: home                     # arm joints return to their initial posture ...
+    duration: 6.0                  # ... by quintics of 6 s, from their current p, v, a
+
+simulation:
+  t_end: 25.0
+  method: DOP853
+  rtol: 1.0e-11
+  atol: 1.0e-12
+  max_step: 0.05
+  euler_dt: 0.002                  # the paper's fixed-step Euler (hybrid simulate --method Euler)
