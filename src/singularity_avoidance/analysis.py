@@ -162,8 +162,11 @@ def analyse(
     switches: list[dict[str, Any]] = []
     jumps: list[float] = []
     for jp in trajectory.jumps:
-        switches.append({"t": jp.t, "source": jp.source, "target": jp.target, "label": jp.label})
         before = automaton.state_vector(jp.state_before)
+        gammas = {s: dyn.gamma(s, before[:n]) for s in states}
+        switches.append(
+            {"t": jp.t, "source": jp.source, "target": jp.target, "label": jp.label, "gamma": gammas}
+        )
         after = automaton.state_vector(jp.state_after)
         v0 = dyn.joint_rates(jp.source, jp.t, before)
         v1 = dyn.joint_rates(jp.target, jp.t, after)

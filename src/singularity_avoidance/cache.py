@@ -25,7 +25,7 @@ from typing import Any, ClassVar
 import sympy as sp
 
 from singularity_avoidance.chain import PlanarChain
-from singularity_avoidance.fileio import atomic_write_text
+from hybrid_automata.io import atomic_write_text
 
 __all__ = [
     "CACHE_FORMAT",
