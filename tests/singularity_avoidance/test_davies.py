@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
-from .sa_strategies import chains_and_postures
 
 from hybrid_automata.errors import HybridAutomatonError
 from singularity_avoidance.chain import PlanarChain
@@ -22,6 +21,8 @@ from singularity_avoidance.davies import (
     split_network,
 )
 from singularity_avoidance.kinematics import end_effector_pose
+
+from .sa_strategies import chains_and_postures
 
 
 def test_network_matrix_of_2p4r(chain_2p4r: PlanarChain) -> None:

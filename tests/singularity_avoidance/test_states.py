@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 import sympy as sp
 from hypothesis import given, settings
-from .sa_strategies import chains_and_postures
 
 from singularity_avoidance.chain import PlanarChain, UnknownJointError
 from singularity_avoidance.davies import SingularSecondaryError
@@ -24,6 +23,8 @@ from singularity_avoidance.states import (
     secondary_sets,
 )
 from singularity_avoidance.symbolic import symbolic_determinant
+
+from .sa_strategies import chains_and_postures
 
 x, y, phi, q1, q2, q3, a1, a2 = sp.symbols("x y phi q1 q2 q3 a1 a2", real=True)
 
