@@ -57,10 +57,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
-    print(f"machine: {platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}, "
-          f"{platform.platform()}")
-    header = (f"| scenario | method | wall (s) | ratio to event | switch-time error (s) | "
-              f"joint error vs ref | max position error (m) | max orientation error (rad) |")
+    print(
+        f"machine: {platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}, "
+        f"{platform.platform()}"
+    )
+    header = (
+        "| scenario | method | wall (s) | ratio to event | switch-time error (s) | "
+        "joint error vs ref | max position error (m) | max orientation error (rad) |"
+    )
     print(header)
     print("|---|---|---|---|---|---|---|---|")
     for sc in SCENARIOS:
@@ -69,13 +73,16 @@ def main() -> None:
         n = len(m.metadata["joints"])
         ref = simulate(m, opt.with_changes(method="DOP853", rtol=1e-12, atol=1e-13))
         t_event, ev = _timed(lambda m=m, opt=opt: simulate(m, opt), args.repeat)
-        t_euler, eu = _timed(lambda m=m, opt=opt: simulate(m, opt.with_changes(method="Euler", euler_dt=2e-3)),
-                             args.repeat)
+        t_euler, eu = _timed(
+            lambda m=m, opt=opt: simulate(m, opt.with_changes(method="Euler", euler_dt=2e-3)), args.repeat
+        )
         for name, wall, run in (("event", t_event, ev), ("euler 2 ms", t_euler, eu)):
             dt, dq = _compare(run, ref, n, opt.t_end)
             a = analyse(m, run, sc.name)
-            print(f"| {sc.name} | {name} | {wall:.2f} | {wall / t_event:.2f} | {dt:.2e} | {dq:.2e} | "
-                  f"{float(np.max(a.position_error)):.2e} | {float(np.max(a.orientation_error)):.2e} |")
+            print(
+                f"| {sc.name} | {name} | {wall:.2f} | {wall / t_event:.2f} | {dt:.2e} | {dq:.2e} | "
+                f"{float(np.max(a.position_error)):.2e} | {float(np.max(a.orientation_error)):.2e} |"
+            )
 
 
 if __name__ == "__main__":

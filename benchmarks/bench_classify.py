@@ -29,17 +29,19 @@ __all__ = ["chain_2p4r", "chain_10_joints", "main"]
 
 def chain_2p4r() -> PlanarChain:
     """The paper's 2P4R."""
-    return PlanarChain.from_dict({
-        "joints": [
-            {"name": "x", "type": "prismatic", "axis": [1, 0]},
-            {"name": "y", "type": "prismatic", "axis": [0, 1]},
-            {"name": "phi", "type": "revolute"},
-            {"name": "q1", "type": "revolute"},
-            {"name": "q2", "type": "revolute", "offset": 2.5},
-            {"name": "q3", "type": "revolute", "offset": 2.0},
-        ],
-        "initial": {"x": 1.0, "y": 1.0, "phi": 0.0, "q1": 0.3, "q2": 1.2, "q3": -0.5},
-    })
+    return PlanarChain.from_dict(
+        {
+            "joints": [
+                {"name": "x", "type": "prismatic", "axis": [1, 0]},
+                {"name": "y", "type": "prismatic", "axis": [0, 1]},
+                {"name": "phi", "type": "revolute"},
+                {"name": "q1", "type": "revolute"},
+                {"name": "q2", "type": "revolute", "offset": 2.5},
+                {"name": "q3", "type": "revolute", "offset": 2.0},
+            ],
+            "initial": {"x": 1.0, "y": 1.0, "phi": 0.0, "q1": 0.3, "q2": 1.2, "q3": -0.5},
+        }
+    )
 
 
 def chain_10_joints() -> PlanarChain:
@@ -50,10 +52,8 @@ def chain_10_joints() -> PlanarChain:
         {"name": "phi", "type": "revolute"},
         {"name": "q1", "type": "revolute", "offset": [0.2, 0.1]},
     ]
-    joints += [{"name": f"q{k}", "type": "revolute", "offset": 1.0 + 0.25 * k}
-               for k in range(2, 8)]
-    return PlanarChain.from_dict({"joints": joints,
-                                  "initial": {str(j["name"]): 0.1 for j in joints}})
+    joints += [{"name": f"q{k}", "type": "revolute", "offset": 1.0 + 0.25 * k} for k in range(2, 8)]
+    return PlanarChain.from_dict({"joints": joints, "initial": {str(j["name"]): 0.1 for j in joints}})
 
 
 def _best(fn: Callable[[], object], repeat: int, before: Callable[[], None]) -> float:
@@ -66,8 +66,9 @@ def _best(fn: Callable[[], object], repeat: int, before: Callable[[], None]) -> 
     return best
 
 
-def measure(chain: PlanarChain, initial: list[str], repeat: int, directory: Path
-            ) -> tuple[float, float, float]:
+def measure(
+    chain: PlanarChain, initial: list[str], repeat: int, directory: Path
+) -> tuple[float, float, float]:
     """(cold, warm disk, warm memory) seconds for classifying ``chain``."""
     cache = DeterminantCache(directory)
 
@@ -78,8 +79,7 @@ def measure(chain: PlanarChain, initial: list[str], repeat: int, directory: Path
             f.unlink()
 
     cold = _best(lambda: classify(chain, initial, cache=cache), repeat, wipe)
-    disk = _best(lambda: classify(chain, initial, cache=cache), repeat,
-                 DeterminantCache.clear_memory)
+    disk = _best(lambda: classify(chain, initial, cache=cache), repeat, DeterminantCache.clear_memory)
     memory = _best(lambda: classify(chain, initial, cache=cache), repeat, lambda: None)
     return cold, disk, memory
 
@@ -90,20 +90,23 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     import sympy
 
-    print(f"machine: {platform.platform()}, {platform.processor() or platform.machine()}, "
-          f"{os.cpu_count()} CPUs; Python {platform.python_version()}, sympy {sympy.__version__}")
+    print(
+        f"machine: {platform.platform()}, {platform.processor() or platform.machine()}, "
+        f"{os.cpu_count()} CPUs; Python {platform.python_version()}, sympy {sympy.__version__}"
+    )
     print(f"command: python benchmarks/bench_classify.py --repeat {args.repeat}")
     print()
     print("| chain | joints | sets | cold (s) | warm, disk (s) | warm, memory (s) |")
     print("|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
-        cases = [("2P4R (paper)", chain_2p4r(), ["q1", "q2", "q3"]),
-                 ("2P1R base + 7R arm", chain_10_joints(), ["q5", "q6", "q7"])]
+        cases = [
+            ("2P4R (paper)", chain_2p4r(), ["q1", "q2", "q3"]),
+            ("2P1R base + 7R arm", chain_10_joints(), ["q5", "q6", "q7"]),
+        ]
         for label, chain, initial in cases:
             cold, disk, memory = measure(chain, initial, args.repeat, Path(tmp))
             n_sets = len(classify(chain, initial, cache=DeterminantCache(Path(tmp))))
-            print(f"| {label} | {chain.n} | {n_sets} | {cold:.3f} | {disk:.4f} | "
-                  f"{memory:.5f} |")
+            print(f"| {label} | {chain.n} | {n_sets} | {cold:.3f} | {disk:.4f} | {memory:.5f} |")
             sys.stdout.flush()
     return 0
 

@@ -22,7 +22,10 @@ from singularity_avoidance.reproduce import SCENARIOS, case_study_spec
 
 VARIANTS: list[tuple[str, dict[str, str]]] = [
     ("shipped", {}),
-    *((f"maneuver T = {v} s", {"avoidance.maneuver.duration": v}) for v in ("6", "8", "10", "11", "14", "15", "16")),
+    *(
+        (f"maneuver T = {v} s", {"avoidance.maneuver.duration": v})
+        for v in ("6", "8", "10", "11", "14", "15", "16")
+    ),
     *((f"recovery T = {v} s", {"avoidance.recovery.duration": v}) for v in ("2", "3", "4", "8", "9", "10")),
     ("recovery: hold (eq. 9 literally)", {"avoidance.recovery.mode": "hold"}),
     ("alpha at the target", {"avoidance.maneuver.alpha": "target"}),
@@ -46,8 +49,14 @@ def run_one(job: tuple[str, str, dict[str, str]]) -> tuple[str, str, list[str], 
     spec = load_spec(case_study_spec(spec_file), overrides=overrides)
     traj = simulate(spec.automaton, spec.options)
     s = analyse(spec.automaton, traj, scenario, per_segment=100).summary()
-    return scenario, spec_file, s["sequence"], s["min_active_gamma"], s["max_position_error_m"], \
-        traj.termination.cause
+    return (
+        scenario,
+        spec_file,
+        s["sequence"],
+        s["min_active_gamma"],
+        s["max_position_error_m"],
+        traj.termination.cause,
+    )
 
 
 def meets(scenario: str, seq: list[str]) -> bool:
@@ -65,7 +74,9 @@ def main() -> None:
         results = list(pool.map(run_one, jobs))
     print("| variant | scenario | sequence | meets target | min active γ | max position error (m) | end |")
     print("|---|---|---|---|---|---|---|")
-    for (name, _), (res_a, res_b) in zip(VARIANTS, zip(results[::2], results[1::2], strict=True), strict=True):
+    for (name, _), (res_a, res_b) in zip(
+        VARIANTS, zip(results[::2], results[1::2], strict=True), strict=True
+    ):
         for scenario, _, seq, g, err, cause in (res_a, res_b):
             ok = "yes" if meets(scenario, seq) else "**no**"
             print(f"| {name} | {scenario} | {' → '.join(seq)} | {ok} | {g:.6f} | {err:.1e} | {cause} |")
