@@ -213,6 +213,9 @@ class HybridAutomaton:
 
     ``parameters`` are named constants usable in every expression. ``initial_location`` and
     ``initial_state`` (a value for every variable) define the initial condition.
+    ``breakpoints`` are times where a flow is not smooth (e.g. where an input's profile
+    changes): the integrator stops and restarts there, without a jump, so that no step
+    straddles them. A callable ``breakpoints(t, y)`` may give state-dependent times.
     """
 
     name: str
@@ -227,6 +230,7 @@ class HybridAutomaton:
     signals: tuple[Signal, ...] = ()
     description: str = ""
     metadata: Mapping[str, Any] = field(default_factory=lambda: MappingProxyType({}))
+    breakpoints: tuple[float, ...] | Callable[[float, FloatArray], Iterable[float]] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "variables", tuple(self.variables))
@@ -238,6 +242,8 @@ class HybridAutomaton:
         object.__setattr__(self, "parameters", _freeze({k: float(v) for k, v in self.parameters.items()}))
         object.__setattr__(self, "initial_state", _freeze(dict(self.initial_state)))
         object.__setattr__(self, "metadata", _freeze(self.metadata))
+        if not callable(self.breakpoints):
+            object.__setattr__(self, "breakpoints", tuple(sorted(float(b) for b in self.breakpoints)))
         _validate(self)
 
     # -- look-ups -------------------------------------------------------------------------
@@ -359,6 +365,8 @@ def _validate(m: HybridAutomaton) -> None:
             raise ModelError(f"parameter {p!r} has the non-finite value {pv!r}")
     if not m.locations:
         raise ModelError("the automaton needs at least one location")
+    if not callable(m.breakpoints) and not all(math.isfinite(b) for b in m.breakpoints):
+        raise ModelError(f"breakpoints must be finite times, got {m.breakpoints!r}")
 
     base = set(m.namespace)
     loc_names = set(m.location_names)

@@ -329,6 +329,14 @@ class _Runner:
                 events.append(_Event(atom, "invariant", -1.0))
         return events
 
+    def _next_breakpoint(self, t: float, y: FloatArray) -> float:
+        """The first breakpoint after ``t`` (or ``t_end``): where this flow segment must stop."""
+        bps = self.m.breakpoints
+        times = bps(t, y) if callable(bps) else bps
+        eps = 1e-12 * max(1.0, abs(t))
+        later = [float(b) for b in times if t + eps < b < self.opt.t_end]
+        return min(later, default=self.opt.t_end)
+
     def _integrate(self, loc: CompiledLocation, t: float, y: FloatArray, j: int) -> tuple[float, FloatArray]:
         """Flow from ``(t, y)`` until the first event or ``t_end``; append the segment."""
         events = self._events(loc, t, y)
@@ -351,7 +359,7 @@ class _Runner:
             kwargs["first_step"] = self.opt.first_step
         sol = scipy.integrate.solve_ivp(
             fun,
-            (t, self.opt.t_end),
+            (t, self._next_breakpoint(t, y)),
             y,
             method=self.opt.method,
             events=fns or None,

@@ -205,6 +205,11 @@ class _Dynamics:
         behind = self.joint_rates(state, t - h, y - h * dy)
         return (ahead - behind) / (2.0 * h)
 
+    def breakpoints(self, t: float, y: FloatArray) -> list[float]:
+        """Times where the flow's jerk jumps: the task's knots and the ends of the maneuvers."""
+        ends = [float(y[self.plan_slice(j)][0] + y[self.plan_slice(j)][5]) for j in range(self.n)]
+        return [*self.cs.task.knots, *ends]
+
     # -- signals ---------------------------------------------------------------------------
     def gamma(self, state: str, q: FloatArray) -> float:
         """γ = |det Ns(q)| / |det Ns(q_sv)| (eq. 7)."""
@@ -289,7 +294,11 @@ class _Dynamics:
                 if name in goals:
                     goal = goals[name]
                     if rec.mode == "posture" and rec.sign == "velocity":
-                        sgn = math.copysign(1.0, rates[j]) if abs(rates[j]) > 1e-12 else math.copysign(1.0, q[j])
+                        sgn = (
+                            math.copysign(1.0, rates[j])
+                            if abs(rates[j]) > 1e-12
+                            else math.copysign(1.0, q[j])
+                        )
                         goal = sgn * abs(goal)
                     elif rec.mode == "posture" and rec.sign == "initial":
                         goal = math.copysign(abs(goal), initial[j])
@@ -373,4 +382,5 @@ def build_automaton(cs: CaseStudy) -> HybridAutomaton:
         signals=tuple(signals),
         description=cs.description,
         metadata={"plugin": "singularity_avoidance", "joints": list(names), "case_study": cs},
+        breakpoints=dyn.breakpoints,
     )

@@ -24,8 +24,8 @@ from typing import Any, ClassVar
 
 import sympy as sp
 
-from singularity_avoidance.chain import PlanarChain
 from hybrid_automata.io import atomic_write_text
+from singularity_avoidance.chain import PlanarChain
 
 __all__ = [
     "CACHE_FORMAT",

@@ -22,8 +22,8 @@ from typing import Any
 
 import sympy as sp
 
-from singularity_avoidance.cache import DeterminantCache
 from hybrid_automata.io import atomic_write_text
+from singularity_avoidance.cache import DeterminantCache
 from singularity_avoidance.spec import RobotDocument, load_robot_document
 from singularity_avoidance.states import (
     SecondarySet,

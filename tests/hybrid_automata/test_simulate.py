@@ -499,3 +499,47 @@ def test_progress_callback() -> None:
     seen: list[float] = []
     simulate(water_tanks(), t_end=4.0, progress=seen.append)
     assert seen and seen == sorted(seen) and seen[-1] == 4.0
+
+
+# -- breakpoints ----------------------------------------------------------------------------
+
+
+def _kinked(breakpoints):  # x' = |t - 1|: the flow has a kink at t = 1
+    from hybrid_automata.model import HybridAutomaton, location_from_text
+
+    loc = location_from_text("a", {"x": "abs(t - 1)"})
+    return HybridAutomaton("kink", ("x",), (loc,), (), "a", {"x": 0.0}, breakpoints=breakpoints)
+
+
+def test_breakpoints_stop_the_integrator_without_a_jump():
+    from hybrid_automata.simulate import simulate
+
+    run = simulate(_kinked((1.0,)), t_end=2.0, rtol=1e-12, atol=1e-14)
+    assert run.jumps == []
+    assert 1.0 in set(run.segments[0].ts.tolist())
+    assert abs(run.final_state["x"] - 1.0) < 1e-12  # ∫0^2 |t-1| dt = 1
+
+
+def test_callable_breakpoints_get_the_state():
+    from hybrid_automata.simulate import simulate
+
+    seen = []
+
+    def bps(t, y):
+        seen.append(float(t))
+        return [1.0]
+
+    run = simulate(_kinked(bps), t_end=2.0, rtol=1e-12, atol=1e-14)
+    assert seen and seen[0] == 0.0
+    assert 1.0 in set(run.segments[0].ts.tolist())
+
+
+def test_non_finite_breakpoint_is_a_model_error():
+    import math
+
+    import pytest
+
+    from hybrid_automata.errors import ModelError
+
+    with pytest.raises(ModelError, match="breakpoints must be finite"):
+        _kinked((math.nan,))

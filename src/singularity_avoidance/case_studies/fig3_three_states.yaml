@@ -63,3 +63,38 @@ simulation:
   atol: 1.0e-12
   max_step: 0.05
   euler_dt: 0.002                  # the paper's fixed-step Euler (hybrid simulate --method Euler)
+
+# `hybrid verify specs/fig3_three_states.yaml --examples 20 --jobs 2 --seed 0` (docs/verification.md,
+# "Case-study findings"): the paper's claims checked over initial postures and task
+# amplitudes wider than the tests' ranges. Each example is a full 25 s run (a few seconds).
+verify:
+  examples: 20
+  seed: 0
+  vary:
+    plugin:
+      robot.initial.q1: [1.4, 1.9]               # rad; nominal 1.64
+      robot.initial.q2: [-1.7, -1.2]             # rad; nominal -1.39 (elbow negative)
+      task.moves.0.displacement: [1.0, 2.5]      # m along x; nominal 2.0
+      task.moves.1.displacement: [1.0, 2.0]      # m along y; nominal 1.5
+  properties:
+    - name: joint velocities continuous
+      continuous: [qdot_x, qdot_y, qdot_phi, qdot_q1, qdot_q2, qdot_q3]
+      tolerance: 1.0e-6                          # m/s, rad/s
+    # gamma_active is gamma of the active state; in the type-3 state q3 it is the constant
+    # det = 1 (= gamma_tol), so there the bound holds trivially and q3 is covered by the
+    # invariants property below (sum of the others' gammas <= gamma_saf).
+    - name: minimum active gamma
+      always: "gamma_active >= gamma_tol - 1e-6"
+    - name: location invariants
+      invariants: true
+    - name: tracking error bound
+      always: "position_error <= 1e-6 and orientation_error <= 1e-6"
+    - name: reaches t_end
+      termination: [t_end]
+    # The property language has no sequence operator; the paper's switch sequence
+    # (q0 -> q1 -> q3 -> q0) is checked by the tests. Here: no more switches than the paper shows,
+    # and the elbow passes q0's singular posture q2 = 0 (the point of the method).
+    - name: at most the paper's three switches
+      max_jumps: 3
+    - name: elbow passes the singular posture
+      eventually: "q2 >= 0"
