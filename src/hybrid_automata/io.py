@@ -6,10 +6,12 @@ An interrupted or failing writer never leaves a half-written file at the target 
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 __all__ = ["atomic_path", "atomic_write_bytes", "atomic_write_text"]
 
@@ -69,4 +71,17 @@ def write_with(path: str | os.PathLike[str], writer: Callable[[Path], None]) -> 
         writer(tmp)
 
 
-__all__ += ["write_with"]
+def json_safe(obj: Any) -> Any:
+    """``obj`` with non-finite floats replaced by their text (``"nan"``, ``"inf"``), so that
+    ``json.dumps(..., allow_nan=False)`` writes standard JSON; dicts, lists and tuples are
+    converted recursively."""
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return str(obj)
+    if isinstance(obj, dict):
+        return {k: json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [json_safe(v) for v in obj]
+    return obj
+
+
+__all__ += ["json_safe", "write_with"]

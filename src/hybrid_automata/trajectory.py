@@ -14,7 +14,6 @@ from __future__ import annotations
 import csv
 import io
 import json
-import math
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -22,7 +21,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from .io import atomic_write_text
+from .io import atomic_write_text, json_safe
 
 __all__ = [
     "CAUSES",
@@ -206,7 +205,7 @@ class Trajectory:
         }
 
     def to_json(self, indent: int | None = 2) -> str:
-        return json.dumps(_finite(self.to_dict()), indent=indent, allow_nan=False)
+        return json.dumps(json_safe(self.to_dict()), indent=indent, allow_nan=False)
 
     def to_csv(self, times: Sequence[float] | None = None) -> str:
         """CSV with columns ``t, j, location, <variables>``: the integrator points, or the
@@ -228,14 +227,3 @@ class Trajectory:
 
     def write_csv(self, path: str, times: Sequence[float] | None = None) -> None:
         atomic_write_text(path, self.to_csv(times))
-
-
-def _finite(obj: Any) -> Any:
-    """Replace non-finite floats by strings so the JSON stays standard."""
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return str(obj)
-    if isinstance(obj, dict):
-        return {k: _finite(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_finite(v) for v in obj]
-    return obj

@@ -23,7 +23,7 @@ from importlib.resources import files
 from pathlib import Path
 from typing import Any
 
-from hybrid_automata.io import atomic_write_text
+from hybrid_automata.io import atomic_write_text, json_safe
 from hybrid_automata.simulate import SimulationOptions, simulate
 from hybrid_automata.spec import load_spec
 
@@ -111,7 +111,9 @@ def run(args: argparse.Namespace) -> int:
                 str(p.relative_to(out)) for p in write_figures(result, out, gif=not args.no_gif)
             ]
         rows.append(row)
-    atomic_write_text(out / "summary.json", json.dumps(rows, indent=2, allow_nan=False, default=str) + "\n")
+    atomic_write_text(
+        out / "summary.json", json.dumps(json_safe(rows), indent=2, allow_nan=False, default=str) + "\n"
+    )
     print(_table(rows))
     print(f"\nwrote {out / 'summary.json'}" + ("" if args.no_figures else " and the figures"))
     failed = [r for r in rows if r["termination"]["cause"] not in ("t_end",)]

@@ -11,10 +11,9 @@ number of jobs or on wall-clock time, so equal seeds give byte-identical reports
 from __future__ import annotations
 
 import json
-import math
 from typing import Any
 
-from ..io import atomic_write_text
+from ..io import atomic_write_text, json_safe
 from .campaign import CampaignResult
 
 __all__ = ["report_dict", "report_json", "report_text", "write_report"]
@@ -31,18 +30,8 @@ def report_dict(result: CampaignResult) -> dict[str, Any]:
     }
 
 
-def _finite(obj: Any) -> Any:
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return str(obj)
-    if isinstance(obj, dict):
-        return {k: _finite(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_finite(v) for v in obj]
-    return obj
-
-
 def report_json(result: CampaignResult, indent: int | None = 2) -> str:
-    return json.dumps(_finite(report_dict(result)), indent=indent, allow_nan=False)
+    return json.dumps(json_safe(report_dict(result)), indent=indent, allow_nan=False)
 
 
 def write_report(result: CampaignResult, path: str) -> None:
