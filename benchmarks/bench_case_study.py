@@ -4,6 +4,7 @@ For each scenario (three and four kinematic states) it runs, in one process:
 
 * ``event``: adaptive RK45 with event detection, at the spec's tolerances;
 * ``euler``: fixed-step explicit Euler, dt = 2 ms, guards checked once per step;
+* ``event (RK45, rtol 1e-6)``: event detection at loose tolerances;
 * ``reference``: DOP853 at rtol = 1e-12, atol = 1e-13 with event detection;
 
 and reports wall time (best of ``--repeat``), the ratio euler/event, and the accuracy of both
@@ -76,7 +77,14 @@ def main() -> None:
         t_euler, eu = _timed(
             lambda m=m, opt=opt: simulate(m, opt.with_changes(method="Euler", euler_dt=2e-3)), args.repeat
         )
-        for name, wall, run in (("event", t_event, ev), ("euler 2 ms", t_euler, eu)):
+        loose = opt.with_changes(method="RK45", rtol=1e-6, atol=1e-8)
+        t_loose, lo = _timed(lambda m=m, loose=loose: simulate(m, loose), args.repeat)
+        runs = (
+            ("event (spec: DOP853, rtol 1e-11)", t_event, ev),
+            ("event (RK45, rtol 1e-6)", t_loose, lo),
+            ("euler 2 ms", t_euler, eu),
+        )
+        for name, wall, run in runs:
             dt, dq = _compare(run, ref, n, opt.t_end)
             a = analyse(m, run, sc.name)
             print(

@@ -416,47 +416,46 @@ class _Runner:
         if not fns or sol.sol is None or len(sol.t) < 2:
             return None
         k = self.opt.dense_checks
-        for a, b in zip(sol.t[:-1], sol.t[1:], strict=True):
-            if b <= a:
-                continue
-            grid = np.linspace(a, b, k + 1)
-            states = sol.sol(grid)
+        steps = [(a, b) for a, b in zip(sol.t[:-1], sol.t[1:], strict=True) if b > a]
+        if not steps:
+            return None
+        # Every sample point once, point by point (so that event functions sharing work at one
+        # state, e.g. through a plug-in's memo, evaluate it once).
+        grid = np.unique(np.concatenate([np.linspace(a, b, k + 1) for a, b in steps]))
+        states = sol.sol(grid)
+        vals = np.array([[fn(float(tt), states[:, i]) for fn in fns] for i, tt in enumerate(grid)])
+        for i in range(len(grid) - 1):
             earliest: float | None = None
-            for fn, ev in zip(fns, events, strict=True):
-                vals = [fn(float(tt), states[:, i]) for i, tt in enumerate(grid)]
-                for i in range(k):
-                    g0, g1 = vals[i], vals[i + 1]
-                    crosses = (
-                        (g0 < 0 <= g1)
-                        if ev.direction > 0
-                        else (g0 > 0 >= g1)
-                        if ev.direction < 0
-                        else (g0 * g1 < 0)
+            for e, (fn, ev) in enumerate(zip(fns, events, strict=True)):
+                g0, g1 = vals[i, e], vals[i + 1, e]
+                crosses = (
+                    (g0 < 0 <= g1)
+                    if ev.direction > 0
+                    else (g0 > 0 >= g1)
+                    if ev.direction < 0
+                    else (g0 * g1 < 0)
+                )
+                if not crosses:
+                    continue
+                lo, hi = float(grid[i]), float(grid[i + 1])
+                if lo <= t0 and abs(g0) <= self.opt.event_tol:
+                    continue
+                # The grid values come from a vectorised dense-output call; re-evaluated one
+                # point at a time they can differ in the last bits, so a crossing that ends
+                # exactly on zero may show no sign change: take the endpoint nearest zero.
+                f_lo, f_hi = fn(lo, sol.sol(lo)), fn(hi, sol.sol(hi))
+                if f_lo * f_hi > 0 or f_lo == 0 or f_hi == 0:
+                    root = lo if abs(f_lo) < abs(f_hi) else hi
+                else:
+                    root = scipy.optimize.brentq(
+                        lambda tt, fn=fn: fn(tt, sol.sol(tt)),
+                        lo,
+                        hi,
+                        xtol=1e-14,
+                        rtol=4 * np.finfo(float).eps,
                     )
-                    if not crosses:
-                        continue
-                    lo, hi = float(grid[i]), float(grid[i + 1])
-                    if lo <= t0 and abs(g0) <= self.opt.event_tol:
-                        continue
-                    # The grid values come from a vectorised dense-output call; re-evaluated one
-                    # point at a time they can differ in the last bits, so a crossing that ends
-                    # exactly on zero may show no sign change: take the endpoint nearest zero.
-                    f_lo, f_hi = fn(lo, sol.sol(lo)), fn(hi, sol.sol(hi))
-                    if f_lo * f_hi > 0 or f_lo == 0 or f_hi == 0:
-                        root = lo if abs(f_lo) < abs(f_hi) else hi
-                    else:
-                        root = scipy.optimize.brentq(
-                            lambda tt, fn=fn: fn(tt, sol.sol(tt)),
-                            lo,
-                            hi,
-                            xtol=1e-14,
-                            rtol=4 * np.finfo(float).eps,
-                        )
-                    if root < t_stop - 1e-12 * max(1.0, abs(t_stop)) and (
-                        earliest is None or root < earliest
-                    ):
-                        earliest = float(root)
-                    break
+                if root < t_stop - 1e-12 * max(1.0, abs(t_stop)) and (earliest is None or root < earliest):
+                    earliest = float(root)
             if earliest is not None:
                 return earliest
         return None

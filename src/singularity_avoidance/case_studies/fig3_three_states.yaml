@@ -91,6 +91,10 @@ verify:
       always: "position_error <= 1e-6 and orientation_error <= 1e-6"
     - name: reaches t_end
       termination: [t_end]
+    # Not a claim of the paper, but what makes the others meaningful: the end-effector can
+    # track while the joints race. Nominal peak rate: 0.91 (m/s, rad/s).
+    - name: joint rates stay below 3
+      always: "max(abs(qdot_x), abs(qdot_y), abs(qdot_phi), abs(qdot_q1), abs(qdot_q2), abs(qdot_q3)) <= 3"
     # The property language has no sequence operator; the paper's switch sequence
     # (q0 -> q1 -> q3 -> q0) is checked by the tests. Here: no more switches than the paper shows,
     # and the elbow passes q0's singular posture q2 = 0 (the point of the method).
