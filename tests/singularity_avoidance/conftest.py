@@ -9,7 +9,7 @@ import pytest
 from singularity_avoidance.cache import DeterminantCache
 from singularity_avoidance.chain import PlanarChain
 
-SPEC_2P4R = Path(__file__).resolve().parents[2] / "specs" / "robot_2p4r.yaml"
+SPEC_2P4R = Path(__file__).resolve().parent / "data" / "robot_2p4r.yaml"
 
 ROBOT_2P4R = {
     "joints": [
