@@ -134,6 +134,45 @@ class _Event:
     absolute: bool = False
 
 
+class _PointView:
+    """Atom values at one point ``(t, y)`` of one location, their slopes along the flow and
+    their truth "just after" (see the module docstring), computed once each."""
+
+    def __init__(self, runner: _Runner, loc: CompiledLocation, t: float, y: FloatArray) -> None:
+        self.runner = runner
+        self.loc = loc
+        self.t = t
+        self.y = y
+        self.scope = Scope(loc, t, y)
+        self._dy: FloatArray | None = None
+        self._truth: dict[int, bool] = {}
+
+    def slope(self, atom: Atom, s: float) -> float:
+        """Forward difference of the atom's signed function along the flow."""
+        if self._dy is None:
+            self._dy = self.runner._rhs(self.loc, self.t, self.y)
+        h = 1e-7 * max(1.0, abs(self.t))
+        return (self.loc.atom_value(atom, self.t + h, self.y + h * self._dy) - s) / h
+
+    def truth_after(self, atom: Atom) -> bool:
+        key = id(atom)
+        if key in self._truth:
+            return self._truth[key]
+        tol = self.runner.opt.event_tol
+        s = self.loc.atom_value(atom, self.t, self.y, self.scope)
+        if not math.isfinite(s):
+            raise _Stop("non_finite", self.t, f"condition {atom.text!r} is not finite at t={self.t:.12g}")
+        if atom.kind in ("eq", "ne"):
+            result = atom.holds(s, tol)
+        elif abs(s) > tol:
+            result = s > 0
+        else:
+            ds = self.slope(atom, s)
+            result = ds > 0 if abs(ds) > tol else atom.kind == "ge"
+        self._truth[key] = result
+        return result
+
+
 class _Runner:
     def __init__(
         self, automaton: HybridAutomaton, options: SimulationOptions, progress: Callable[[float], None] | None
@@ -157,37 +196,7 @@ class _Runner:
 
     # -- truth of atoms at a point, "just after" along the flow ---------------------------
     def _after_truth(self, loc: CompiledLocation, t: float, y: FloatArray) -> Callable[[Atom], bool]:
-        scope = Scope(loc, t, y)
-        tol = self.opt.event_tol
-        cache: dict[int, bool] = {}
-        dy_holder: list[FloatArray] = []
-
-        def deriv(atom: Atom, s: float) -> float:
-            if not dy_holder:
-                dy_holder.append(self._rhs(loc, t, y))
-            dy = dy_holder[0]
-            h = 1e-7 * max(1.0, abs(t))
-            s_plus = loc.atom_value(atom, t + h, y + h * dy)
-            return (s_plus - s) / h
-
-        def truth(atom: Atom) -> bool:
-            key = id(atom)
-            if key in cache:
-                return cache[key]
-            s = loc.atom_value(atom, t, y, scope)
-            if not math.isfinite(s):
-                raise _Stop("non_finite", t, f"condition {atom.text!r} is not finite at t={t:.12g}")
-            if atom.kind in ("eq", "ne"):
-                result = atom.holds(s, tol)
-            elif abs(s) > tol:
-                result = s > 0
-            else:
-                ds = deriv(atom, s)
-                result = ds > 0 if abs(ds) > tol else atom.kind == "ge"
-            cache[key] = result
-            return result
-
-        return truth
+        return _PointView(self, loc, t, y).truth_after
 
     def _rhs(self, loc: CompiledLocation, t: float, y: FloatArray) -> FloatArray:
         self.stats["rhs_evaluations"] += 1
@@ -279,16 +288,8 @@ class _Runner:
         """
         events: list[_Event] = []
         tol = self.opt.event_tol
-        truth = self._after_truth(loc, t, y)
-        scope = Scope(loc, t, y)
-        dy_holder: list[FloatArray] = []
-
-        def slope(atom: Atom, s: float) -> float:
-            if not dy_holder:
-                dy_holder.append(self._rhs(loc, t, y))
-            h = 1e-7 * max(1.0, abs(t))
-            return (loc.atom_value(atom, t + h, y + h * dy_holder[0]) - s) / h
-
+        view = _PointView(self, loc, t, y)
+        truth, slope, scope = view.truth_after, view.slope, view.scope
         seen: set[int] = set()
         for _, edge in loc.edges:
             for atom in condition_atoms(edge.guard):

@@ -18,7 +18,7 @@ from hybrid_automata.model import HybridAutomaton
 from hybrid_automata.runtime import CompiledAutomaton
 from hybrid_automata.trajectory import Trajectory
 
-from .avoidance import CaseStudy, _Dynamics
+from .avoidance import AvoidanceDynamics, CaseStudy
 
 __all__ = ["RunAnalysis", "analyse", "case_study_of"]
 
@@ -79,7 +79,7 @@ class RunAnalysis:
         """Times (and active locations) where det Ns of the initial state changes sign."""
         cs = self.case_study
         init = cs.initial_location
-        dyn = _Dynamics(cs)
+        dyn = AvoidanceDynamics(cs)
         det = np.array([dyn.kin.det(dyn.sec_idx[init], qq) for qq in self.q])
         out: list[tuple[float, str]] = []
         for k in range(len(det) - 1):
@@ -149,7 +149,7 @@ def analyse(
     Long fixed-step segments are strided to ``max_points`` integrator points, so the maxima
     reported for a fixed-step run are taken over that subset of its steps."""
     cs = case_study_of(automaton)
-    dyn = _Dynamics(cs)
+    dyn = AvoidanceDynamics(cs)
     ca = CompiledAutomaton(automaton)
     n = cs.chain.n
     t, j, ys, locs = _samples(trajectory, per_segment, max_points)

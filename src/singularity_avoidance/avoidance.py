@@ -24,8 +24,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
-from typing import Any
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -46,7 +45,15 @@ from .davies import network_matrix, solve_secondary
 from .states import KinematicState
 from .task import EndEffectorTask
 
-__all__ = ["PLAN_FIELDS", "CaseStudy", "RobotKinematics", "build_automaton", "plan_name"]
+__all__ = [
+    "PLAN_FIELDS",
+    "AvoidanceDynamics",
+    "CaseStudy",
+    "RobotKinematics",
+    "build_automaton",
+    "plan_name",
+    "quintic_rate",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -121,7 +128,6 @@ class CaseStudy:
     config: AvoidanceSpec
     posture: tuple[float, ...]
     description: str = ""
-    extra: Mapping[str, Any] = field(default_factory=dict)
 
     @property
     def locations(self) -> tuple[str, ...]:
@@ -136,7 +142,7 @@ class CaseStudy:
         return self.types.get(state) == "type3"
 
 
-class _Dynamics:
+class AvoidanceDynamics:
     """Flows, signals and resets of the automaton, as closures over one case study."""
 
     def __init__(self, cs: CaseStudy) -> None:
@@ -316,7 +322,7 @@ class _Dynamics:
 
 def build_automaton(cs: CaseStudy) -> HybridAutomaton:
     """The singularity-avoidance automaton of ``cs`` (see the module docstring)."""
-    dyn = _Dynamics(cs)
+    dyn = AvoidanceDynamics(cs)
     cfg = cs.config
     L = list(cs.locations)
     order = list(cfg.tie_break or L)

@@ -43,7 +43,11 @@ CACHE_FORMAT = 1
 CacheEntry = dict[tuple[str, ...], tuple[sp.Expr, tuple[str, ...], bool]]
 
 _FUNCTIONS: dict[str, Any] = {
-    "Add": sp.Add, "Mul": sp.Mul, "Pow": sp.Pow, "sin": sp.sin, "cos": sp.cos,
+    "Add": sp.Add,
+    "Mul": sp.Mul,
+    "Pow": sp.Pow,
+    "sin": sp.sin,
+    "cos": sp.cos,
 }
 
 
@@ -91,11 +95,17 @@ def chain_key(chain: PlanarChain) -> str:
     description = {
         "format": CACHE_FORMAT,
         "sympy": sp.__version__,
-        "joints": [[j.name, j.type, [repr(c) for c in j.offset], list(j.offset_symbols),
-                    None if j.axis_given is None else [repr(c) for c in j.axis_given]]
-                   for j in chain.joints],
-        "end_effector": [[repr(c) for c in chain.end_effector_offset],
-                         list(chain.end_effector_symbols)],
+        "joints": [
+            [
+                j.name,
+                j.type,
+                [repr(c) for c in j.offset],
+                list(j.offset_symbols),
+                None if j.axis_given is None else [repr(c) for c in j.axis_given],
+            ]
+            for j in chain.joints
+        ],
+        "end_effector": [[repr(c) for c in chain.end_effector_offset], list(chain.end_effector_symbols)],
     }
     text = json.dumps(description, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()
@@ -110,8 +120,7 @@ class DeterminantCache:
 
     _memory: ClassVar[dict[str, CacheEntry]] = {}
 
-    def __init__(self, directory: Path | None = None, *, disk: bool = True,
-                 memory: bool = True) -> None:
+    def __init__(self, directory: Path | None = None, *, disk: bool = True, memory: bool = True) -> None:
         self.directory = directory if directory is not None else default_cache_dir()
         self.disk = disk
         self.memory = memory
@@ -137,8 +146,11 @@ class DeterminantCache:
             if data.get("key") != key:
                 return None
             entry: CacheEntry = {
-                tuple(row["secondary"]): (expr_from_tree(row["determinant"]),
-                                          tuple(row["depends_on"]), bool(row["zero"]))
+                tuple(row["secondary"]): (
+                    expr_from_tree(row["determinant"]),
+                    tuple(row["depends_on"]),
+                    bool(row["zero"]),
+                )
                 for row in data["rows"]
             }
         except (OSError, ValueError, KeyError, TypeError):
@@ -154,8 +166,9 @@ class DeterminantCache:
             self._memory[key] = dict(entry)
         if not self.disk:
             return
-        rows = [{"secondary": list(sec), "determinant": expr_to_tree(det),
-                 "depends_on": list(dep), "zero": zero}
-                for sec, (det, dep, zero) in entry.items()]
+        rows = [
+            {"secondary": list(sec), "determinant": expr_to_tree(det), "depends_on": list(dep), "zero": zero}
+            for sec, (det, dep, zero) in entry.items()
+        ]
         with contextlib.suppress(OSError):
             atomic_write_text(self.path(key), json.dumps({"key": key, "rows": rows}))

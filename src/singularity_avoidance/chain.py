@@ -131,8 +131,10 @@ def chain_problems(section: RobotSection) -> list[tuple[Path, str]]:
             problems.append(((*where, "name"), f"{label}: name must be an identifier"))
         elif joint.name in RESERVED_NAMES:
             problems.append(
-                ((*where, "name"), f"{label}: name is reserved for the virtual chain "
-                 f"({known_list(RESERVED_NAMES)})")
+                (
+                    (*where, "name"),
+                    f"{label}: name is reserved for the virtual chain ({known_list(RESERVED_NAMES)})",
+                )
             )
         elif joint.name in names:
             problems.append(((*where, "name"), f"{label}: duplicate joint name"))
@@ -156,16 +158,12 @@ def chain_problems(section: RobotSection) -> list[tuple[Path, str]]:
             elif symbol in names:
                 problems.append((where, f"{owner}: symbol {symbol!r} is also a joint name"))
             elif symbol in seen:
-                problems.append(
-                    (where, f"{owner}: symbol {symbol!r} is already used by {seen[symbol]}")
-                )
+                problems.append((where, f"{owner}: symbol {symbol!r} is already used by {seen[symbol]}"))
             seen[symbol] = owner
     known = set(names)
     for name, value in section.initial.items():
         if name not in known:
-            problems.append(
-                (("initial", name), f"unknown joint {name!r}; joints: {known_list(known)}")
-            )
+            problems.append((("initial", name), f"unknown joint {name!r}; joints: {known_list(known)}"))
         elif not math.isfinite(value):
             problems.append((("initial", name), f"joint {name!r}: initial value must be finite"))
     for name in names:
@@ -173,8 +171,7 @@ def chain_problems(section: RobotSection) -> list[tuple[Path, str]]:
             problems.append((("initial",), f"joint {name!r}: missing initial value"))
     if section.initial_secondary is not None:
         problems += [
-            (("initial_secondary", *p), m)
-            for p, m in secondary_problems(section.initial_secondary, names)
+            (("initial_secondary", *p), m) for p, m in secondary_problems(section.initial_secondary, names)
         ]
     return problems
 
@@ -206,16 +203,16 @@ def _symbol_owners(section: RobotSection) -> list[tuple[str, str, Path]]:
         (f"joint {j.name!r}", j.offset, j.symbol, ("joints", i, "offset"))
         for i, j in enumerate(section.joints)
     ]
-    items.append(("end effector", section.end_effector.offset, section.end_effector.symbol,
-                  ("end_effector", "offset")))
+    items.append(
+        ("end effector", section.end_effector.offset, section.end_effector.symbol, ("end_effector", "offset"))
+    )
     for owner, offset, symbol, where in items:
         if isinstance(offset, tuple):
             if offset == (0.0, 0.0):
                 continue
             n_vector += 1
             base = symbol or f"d{n_vector}"
-            out += [(owner, f"{base}_{c}", where) for c, v in zip("xy", offset, strict=True)
-                    if v != 0.0]
+            out += [(owner, f"{base}_{c}", where) for c, v in zip("xy", offset, strict=True) if v != 0.0]
         elif offset != 0.0:
             n_scalar += 1
             out.append((owner, symbol or f"a{n_scalar}", where))
@@ -271,8 +268,10 @@ class PlanarChain:
         joints = []
 
         def take(offset: tuple[float, float]) -> tuple[str | None, str | None]:
-            return (next(symbols)[1] if offset[0] != 0.0 else None,
-                    next(symbols)[1] if offset[1] != 0.0 else None)
+            return (
+                next(symbols)[1] if offset[0] != 0.0 else None,
+                next(symbols)[1] if offset[1] != 0.0 else None,
+            )
 
         for spec in section.joints:
             offset = _offset_vector(spec.offset)
@@ -314,8 +313,9 @@ class PlanarChain:
         """Positions of the joints ``names``, in the given order."""
         return [self.index(name) for name in names]
 
-    def posture(self, values: Mapping[str, float] | None = None,
-                base: Sequence[float] | None = None) -> FloatArray:
+    def posture(
+        self, values: Mapping[str, float] | None = None, base: Sequence[float] | None = None
+    ) -> FloatArray:
         """Posture array: ``base`` (default: the initial posture) overridden by ``values``."""
         q = np.array(self.initial if base is None else base, dtype=float)
         for name, value in (values or {}).items():

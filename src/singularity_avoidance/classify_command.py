@@ -43,23 +43,27 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         NAME,
         help="classify the kinematic states (secondary joint sets) of a robot spec",
         description="Enumerate every choice of three secondary joints of the spec's planar "
-                    "chain, compute det Ns symbolically and classify it relative to the "
-                    "initial kinematic state (initial, equivalent, type1, type2, type3, "
-                    "always_singular).",
+        "chain, compute det Ns symbolically and classify it relative to the "
+        "initial kinematic state (initial, equivalent, type1, type2, type3, "
+        "always_singular).",
     )
     parser.add_argument("spec", type=Path, help="spec file with a robot: section")
     parser.add_argument("--json", metavar="PATH", help="write the rows as JSON ('-': stdout)")
     parser.add_argument("--latex", metavar="PATH", help="write a LaTeX table ('-': stdout)")
-    parser.add_argument("--brief", action="store_true",
-                        help="print only the table, not the pretty/LaTeX determinants")
-    parser.add_argument("--no-cache", action="store_true",
-                        help="recompute the symbolic determinants; do not read or write "
-                             "the cache")
+    parser.add_argument(
+        "--brief", action="store_true", help="print only the table, not the pretty/LaTeX determinants"
+    )
+    parser.add_argument(
+        "--no-cache",
+        action="store_true",
+        help="recompute the symbolic determinants; do not read or write the cache",
+    )
     parser.set_defaults(handler=run)
 
 
-def classify_document(document: RobotDocument, *, cache: DeterminantCache | None = None
-                      ) -> tuple[list[SecondarySet], list[dict[str, Any]]]:
+def classify_document(
+    document: RobotDocument, *, cache: DeterminantCache | None = None
+) -> tuple[list[SecondarySet], list[dict[str, Any]]]:
     """Classified sets of ``document`` and their JSON rows (see the module docstring)."""
     assert document.initial_secondary is not None
     chain = document.chain
@@ -81,34 +85,47 @@ def classify_document(document: RobotDocument, *, cache: DeterminantCache | None
 def format_table(rows: list[dict[str, Any]]) -> str:
     """Plain-text table of the rows."""
     header = ("#", "secondary", "type", "depends_on", "det Ns", "state", "gamma(q0)")
-    body = [(str(i + 1), ", ".join(r["secondary"]), r["type"],
-             ", ".join(r["depends_on"]) or "-", r["determinant"], r["state"] or "",
-             "" if r["gamma"] is None else f"{r['gamma']:.4g}") for i, r in enumerate(rows)]
+    body = [
+        (
+            str(i + 1),
+            ", ".join(r["secondary"]),
+            r["type"],
+            ", ".join(r["depends_on"]) or "-",
+            r["determinant"],
+            r["state"] or "",
+            "" if r["gamma"] is None else f"{r['gamma']:.4g}",
+        )
+        for i, r in enumerate(rows)
+    ]
     widths = [max(len(h), *(len(b[k]) for b in body)) for k, h in enumerate(header)]
-    lines = ["  ".join(c.ljust(w) for c, w in zip(line, widths, strict=True)).rstrip()
-             for line in (header, tuple("-" * w for w in widths), *body)]
+    lines = [
+        "  ".join(c.ljust(w) for c, w in zip(line, widths, strict=True)).rstrip()
+        for line in (header, tuple("-" * w for w in widths), *body)
+    ]
     counts = Counter(r["type"] for r in rows)
     lines.append("")
-    lines.append(f"{len(rows)} secondary sets: " + ", ".join(
-        f"{counts.get(t.value, 0)} {t.value}" for t in StateType))
+    lines.append(
+        f"{len(rows)} secondary sets: " + ", ".join(f"{counts.get(t.value, 0)} {t.value}" for t in StateType)
+    )
     return "\n".join(lines)
 
 
 def _details(sets: list[SecondarySet]) -> str:
     blocks = []
     for i, item in enumerate(sets):
-        blocks.append(f"[{i + 1}] {{{', '.join(item.secondary)}}}  ({item.type})\n"
-                      f"{item.pretty}\nLaTeX: {item.latex}")
+        blocks.append(
+            f"[{i + 1}] {{{', '.join(item.secondary)}}}  ({item.type})\n{item.pretty}\nLaTeX: {item.latex}"
+        )
     return "\n\n".join(blocks)
 
 
 def latex_table(rows: list[dict[str, Any]]) -> str:
     """LaTeX ``tabular`` of the rows (needs no package)."""
+
     def joints(names: list[str]) -> str:
         return ", ".join(sp.latex(sp.Symbol(n)) for n in names)
 
-    lines = [r"\begin{tabular}{llll}", r"\hline",
-             r"Secondary & $\det N_s$ & Depends on & Type \\", r"\hline"]
+    lines = [r"\begin{tabular}{llll}", r"\hline", r"Secondary & $\det N_s$ & Depends on & Type \\", r"\hline"]
     for r in rows:
         dep = f"${joints(r['depends_on'])}$" if r["depends_on"] else "--"
         kind = r["type"].replace("_", r"\_")
@@ -131,8 +148,10 @@ def run(args: argparse.Namespace) -> int:
     sets, rows = classify_document(document, cache=cache)
     to_stdout = "-" in (args.json, args.latex)
     if not to_stdout:
-        print(f"{document.path}: {document.chain.n} joints, initial secondary "
-              f"{', '.join(document.initial_secondary or ())}")
+        print(
+            f"{document.path}: {document.chain.n} joints, initial secondary "
+            f"{', '.join(document.initial_secondary or ())}"
+        )
         print(format_table(rows))
         if not getattr(args, "brief", False):
             print()

@@ -54,15 +54,17 @@ class SingularSecondaryError(HybridAutomatonError):
     ``posture`` (joint name → value).
     """
 
-    def __init__(self, state: str | None, secondary: Sequence[str],
-                 posture: Mapping[str, float], detail: str = "") -> None:
+    def __init__(
+        self, state: str | None, secondary: Sequence[str], posture: Mapping[str, float], detail: str = ""
+    ) -> None:
         self.state = state
         self.secondary = tuple(secondary)
         self.posture = dict(posture)
         who = f"state {state!r} " if state is not None else ""
         where = ", ".join(f"{k}={v:.6g}" for k, v in self.posture.items())
-        msg = (f"secondary matrix of {who}(secondary {', '.join(self.secondary)}) is singular "
-               f"at posture {where}")
+        msg = (
+            f"secondary matrix of {who}(secondary {', '.join(self.secondary)}) is singular at posture {where}"
+        )
         super().__init__(f"{msg}: {detail}" if detail else msg)
 
 
@@ -71,25 +73,28 @@ def column_names(chain: PlanarChain) -> tuple[str, ...]:
     return chain.names + VIRTUAL_JOINTS
 
 
-def robot_network_matrix(chain: PlanarChain, q: Point, *, reference: Point = (0.0, 0.0),
-                         sign: float = 1.0) -> FloatArray:
+def robot_network_matrix(
+    chain: PlanarChain, q: Point, *, reference: Point = (0.0, 0.0), sign: float = 1.0
+) -> FloatArray:
     """(3, n) normalized screws of the chain's joints at posture ``q``."""
     geometry = chain_geometry(chain, q)
     return joint_twists(chain.is_revolute, geometry.points, geometry.axes, reference, sign)
 
 
-def virtual_twists(end_effector: Point, *, reference: Point = (0.0, 0.0),
-                   sign: float = 1.0) -> FloatArray:
+def virtual_twists(end_effector: Point, *, reference: Point = (0.0, 0.0), sign: float = 1.0) -> FloatArray:
     """(3, 3) screws ``[$φe $ye $xe]`` (not negated) of the virtual chain at pose ``[x, y, φ]``."""
-    return np.column_stack([
-        revolute_twist(end_effector[:2], reference, sign),
-        prismatic_twist((0.0, 1.0), sign),
-        prismatic_twist((1.0, 0.0), sign),
-    ])
+    return np.column_stack(
+        [
+            revolute_twist(end_effector[:2], reference, sign),
+            prismatic_twist((0.0, 1.0), sign),
+            prismatic_twist((1.0, 0.0), sign),
+        ]
+    )
 
 
-def network_matrix(chain: PlanarChain, q: Point, *, reference: Point = (0.0, 0.0),
-                   sign: float = 1.0) -> FloatArray:
+def network_matrix(
+    chain: PlanarChain, q: Point, *, reference: Point = (0.0, 0.0), sign: float = 1.0
+) -> FloatArray:
     """(3, n + 3) network matrix ``[$_1 … $_n −$φe −$ye −$xe]`` at posture ``q``."""
     geometry = chain_geometry(chain, q)
     robot = joint_twists(chain.is_revolute, geometry.points, geometry.axes, reference, sign)
@@ -97,29 +102,42 @@ def network_matrix(chain: PlanarChain, q: Point, *, reference: Point = (0.0, 0.0
     return np.hstack([robot, -virtual])
 
 
-def split_network(network: FloatArray, secondary: Sequence[int]
-                  ) -> tuple[FloatArray, FloatArray, list[int]]:
+def split_network(network: FloatArray, secondary: Sequence[int]) -> tuple[FloatArray, FloatArray, list[int]]:
     """Return ``(Ns, Np, primary)``: secondary columns in the given order, the others in order."""
     sec = list(secondary)
     primary = [j for j in range(network.shape[1]) if j not in sec]
     return network[:, sec], network[:, primary], primary
 
 
-def check_nonsingular(ns: FloatArray, *, state: str | None, secondary: Sequence[str],
-                      posture: Mapping[str, float] | None, rtol: float = DEFAULT_RTOL) -> None:
+def check_nonsingular(
+    ns: FloatArray,
+    *,
+    state: str | None,
+    secondary: Sequence[str],
+    posture: Mapping[str, float] | None,
+    rtol: float = DEFAULT_RTOL,
+) -> None:
     """Raise :class:`SingularSecondaryError` when σ_min(Ns) ≤ ``rtol`` · σ_max(Ns)."""
     sigma = np.linalg.svd(ns, compute_uv=False)
     if not sigma[0] > 0.0 or sigma[-1] <= rtol * sigma[0]:
         raise SingularSecondaryError(
-            state, secondary, posture or {},
+            state,
+            secondary,
+            posture or {},
             f"smallest singular value {sigma[-1]:.3g} <= {rtol:g} x largest {sigma[0]:.3g}",
         )
 
 
-def solve_secondary(network: FloatArray, secondary: Sequence[int], psi_primary: Point, *,
-                    state: str | None = None, names: Sequence[str] | None = None,
-                    posture: Mapping[str, float] | None = None,
-                    rtol: float = DEFAULT_RTOL) -> FloatArray:
+def solve_secondary(
+    network: FloatArray,
+    secondary: Sequence[int],
+    psi_primary: Point,
+    *,
+    state: str | None = None,
+    names: Sequence[str] | None = None,
+    posture: Mapping[str, float] | None = None,
+    rtol: float = DEFAULT_RTOL,
+) -> FloatArray:
     """Secondary magnitudes ``Ψs`` solving ``Ns Ψs = −Np Ψp``.
 
     ``secondary`` indexes columns of ``network`` (3 of them); ``psi_primary`` holds the other
@@ -141,10 +159,18 @@ def solve_secondary(network: FloatArray, secondary: Sequence[int], psi_primary: 
         raise SingularSecondaryError(state, labels, posture or {}, str(exc)) from exc
 
 
-def joint_rates(chain: PlanarChain, q: Point, secondary: Sequence[str],
-                primary_rates: Mapping[str, float], end_effector_rates: Point, *,
-                state: str | None = None, reference: Point = (0.0, 0.0), sign: float = 1.0,
-                rtol: float = DEFAULT_RTOL) -> FloatArray:
+def joint_rates(
+    chain: PlanarChain,
+    q: Point,
+    secondary: Sequence[str],
+    primary_rates: Mapping[str, float],
+    end_effector_rates: Point,
+    *,
+    state: str | None = None,
+    reference: Point = (0.0, 0.0),
+    sign: float = 1.0,
+    rtol: float = DEFAULT_RTOL,
+) -> FloatArray:
     """All joint rates (n,) at posture ``q`` for a kinematic state.
 
     ``secondary`` names three joints; ``primary_rates`` gives every other joint's rate
@@ -157,14 +183,14 @@ def joint_rates(chain: PlanarChain, q: Point, secondary: Sequence[str],
     if missing or extra:
         raise ValueError(f"primary rates: missing {missing}, not primary {extra}")
     xd, yd, phid = (float(v) for v in end_effector_rates)
-    full = {n: float(v) for n, v in primary_rates.items()} | {"phi_e": phid, "y_e": yd,
-                                                               "x_e": xd}
+    full = {n: float(v) for n, v in primary_rates.items()} | {"phi_e": phid, "y_e": yd, "x_e": xd}
     cols = column_names(chain)
     network = network_matrix(chain, q, reference=reference, sign=sign)
     _, _, primary = split_network(network, sec)
     psi_p = np.array([full[cols[j]] for j in primary])
-    psi_s = solve_secondary(network, sec, psi_p, state=state, names=cols,
-                            posture=chain.as_mapping(q), rtol=rtol)
+    psi_s = solve_secondary(
+        network, sec, psi_p, state=state, names=cols, posture=chain.as_mapping(q), rtol=rtol
+    )
     rates = np.array([full.get(n, 0.0) for n in names])
     rates[sec] = psi_s
     return rates

@@ -78,13 +78,32 @@ _RC: dict[str, Any] = {
     "grid.alpha": 0.3,
 }
 _GREEK = {
-    "alpha", "beta", "gamma", "delta", "theta", "phi", "psi", "rho", "sigma", "tau", "omega",
-    "eta", "mu", "nu", "xi", "chi", "kappa", "lambda", "zeta", "epsilon",
+    "alpha",
+    "beta",
+    "gamma",
+    "delta",
+    "theta",
+    "phi",
+    "psi",
+    "rho",
+    "sigma",
+    "tau",
+    "omega",
+    "eta",
+    "mu",
+    "nu",
+    "xi",
+    "chi",
+    "kappa",
+    "lambda",
+    "zeta",
+    "epsilon",
 }
 _TYPE_NAMES = {"initial": "initial", "type1": "type 1", "type2": "type 2", "type3": "type 3"}
 
 
 # -- small helpers ---------------------------------------------------------------------------
+
 
 @contextmanager
 def _style() -> Iterator[None]:
@@ -110,7 +129,6 @@ def _tex(name: str, rate: bool = False) -> str:
 def state_colors(result: RunAnalysis) -> dict[str, Any]:
     """The colour of each declared kinematic state (stable across figures and scenarios)."""
     return location_colors(list(result.case_study.states))
-
 
 
 def _state_label(result: RunAnalysis, state: str) -> str:
@@ -173,8 +191,16 @@ def _state_band(ax: Axes, result: RunAnalysis, colors: dict[str, Any]) -> None:
     for loc, a, b in _segments(result):
         ax.broken_barh([(a, b - a)], (0.0, 1.0), color=colors.get(loc, "0.5"), alpha=0.9)
         if (b - a) / span > 0.045:
-            ax.text(0.5 * (a + b), 0.5, loc, ha="center", va="center", fontsize=8.5, color="white",
-                    fontweight="bold")
+            ax.text(
+                0.5 * (a + b),
+                0.5,
+                loc,
+                ha="center",
+                va="center",
+                fontsize=8.5,
+                color="white",
+                fontweight="bold",
+            )
     ax.set_ylim(0, 1)
     ax.set_xlim(t0, t1)
     ax.set_yticks([])
@@ -185,8 +211,9 @@ def _state_band(ax: Axes, result: RunAnalysis, colors: dict[str, Any]) -> None:
     ax.set_ylabel("state", rotation=0, ha="right", va="center", fontsize=9)
 
 
-def _time_figure(result: RunAnalysis, ncols: int, width: float, height: float,
-                 colors: dict[str, Any]) -> tuple[Figure, list[Axes]]:
+def _time_figure(
+    result: RunAnalysis, ncols: int, width: float, height: float, colors: dict[str, Any]
+) -> tuple[Figure, list[Axes]]:
     """A figure of ``ncols`` time panels, each with the active-state band on top."""
     fig = new_figure(width, height)
     gs = fig.add_gridspec(2, ncols, height_ratios=[0.07, 1.0])
@@ -217,6 +244,7 @@ def _title(result: RunAnalysis, what: str) -> str:
 
 # -- the robot -------------------------------------------------------------------------------
 
+
 @dataclass(frozen=True)
 class RobotOutline:
     """World-frame outline of the robot at one posture (m): the base cart polygon (empty for a
@@ -237,8 +265,9 @@ def _arm_reach(result: RunAnalysis) -> float:
     return reach if reach > 0 else 1.0
 
 
-def robot_outline(result: RunAnalysis, q: Sequence[float] | FloatArray,
-                  cart_size: tuple[float, float] | None = None) -> RobotOutline:
+def robot_outline(
+    result: RunAnalysis, q: Sequence[float] | FloatArray, cart_size: tuple[float, float] | None = None
+) -> RobotOutline:
     """The robot drawn at posture ``q``: a cart at the base point, rotated by the base angle,
     of ``cart_size`` (length, width; m; default proportional to the arm's reach)."""
     g = chain_geometry(result.case_study.chain, q)
@@ -340,11 +369,18 @@ def _location_runs(result: RunAnalysis) -> list[tuple[str, int, int]]:
     return runs
 
 
-def _colored_path(ax: Axes, result: RunAnalysis, xy: FloatArray, colors: dict[str, Any],
-                  lw: float, zorder: float, ls: str = "-") -> None:
+def _colored_path(
+    ax: Axes,
+    result: RunAnalysis,
+    xy: FloatArray,
+    colors: dict[str, Any],
+    lw: float,
+    zorder: float,
+    ls: str = "-",
+) -> None:
     """A path drawn in the colour of the active location, one piece per location run."""
     for loc, a, b in _location_runs(result):
-        ax.plot(xy[a:b + 1, 0], xy[a:b + 1, 1], color=colors.get(loc, "0.5"), lw=lw, ls=ls, zorder=zorder)
+        ax.plot(xy[a : b + 1, 0], xy[a : b + 1, 1], color=colors.get(loc, "0.5"), lw=lw, ls=ls, zorder=zorder)
 
 
 def _base_xy(result: RunAnalysis) -> FloatArray | None:
@@ -356,6 +392,7 @@ def _base_xy(result: RunAnalysis) -> FloatArray | None:
 
 
 # -- the figures -----------------------------------------------------------------------------
+
 
 def path_figure(result: RunAnalysis, colors: dict[str, Any], n_snapshots: int = N_SNAPSHOTS) -> Figure:
     """Fig. 4: the planar view of the run with robot snapshots."""
@@ -387,11 +424,27 @@ def path_figure(result: RunAnalysis, colors: dict[str, Any], n_snapshots: int = 
             tags.append((anchor, [f"{t:.3g}"], {loc}))
     for anchor, names, locs in tags:
         ink = _darker(colors.get(next(iter(locs)), "0.1")) if len(locs) == 1 else "0.1"
-        ax.annotate("t = " + ", ".join(names) + " s", xy=(anchor[0], anchor[1]), xytext=(0, -3),
-                    textcoords="offset points", ha="center", va="top", fontsize=8.5, color=ink, zorder=7,
-                    bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.8})
-    ax.plot(result.pose_d[:, 0], result.pose_d[:, 1], color="0.7", lw=5.0, solid_capstyle="round",
-            zorder=4, label="desired end-effector path")
+        ax.annotate(
+            "t = " + ", ".join(names) + " s",
+            xy=(anchor[0], anchor[1]),
+            xytext=(0, -3),
+            textcoords="offset points",
+            ha="center",
+            va="top",
+            fontsize=8.5,
+            color=ink,
+            zorder=7,
+            bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.8},
+        )
+    ax.plot(
+        result.pose_d[:, 0],
+        result.pose_d[:, 1],
+        color="0.7",
+        lw=5.0,
+        solid_capstyle="round",
+        zorder=4,
+        label="desired end-effector path",
+    )
     _colored_path(ax, result, result.pose[:, :2], colors, lw=1.6, zorder=5)
     base_xy = _base_xy(result)
     if base_xy is not None:
@@ -410,9 +463,15 @@ def path_figure(result: RunAnalysis, colors: dict[str, Any], n_snapshots: int = 
     if base_xy is not None:
         handles.append(Line2D([], [], color="0.35", lw=1.3, ls="--", label="base path (state colour)"))
     visited = set(result.location)
-    handles += [Patch(facecolor=colors[s], edgecolor=colors[s],
-                      label=_state_label(result, s) + ("" if s in visited else ", not visited"))
-                for s in result.case_study.locations if s in colors]
+    handles += [
+        Patch(
+            facecolor=colors[s],
+            edgecolor=colors[s],
+            label=_state_label(result, s) + ("" if s in visited else ", not visited"),
+        )
+        for s in result.case_study.locations
+        if s in colors
+    ]
     fig.legend(handles=handles, loc="outside lower center", ncols=2, frameon=False)
     return fig
 
@@ -430,7 +489,11 @@ def _switch_arrows(ax: Axes, result: RunAnalysis, values: dict[float, float], to
         y_text = top * (0.93 - 0.12 * level)
         ax.annotate(
             f"{sw['label']}: {sw['source']}→{sw['target']}",
-            xy=(t, values.get(t, 1.0)), xytext=(t, y_text), ha="center", va="center", fontsize=8.5,
+            xy=(t, values.get(t, 1.0)),
+            xytext=(t, y_text),
+            ha="center",
+            va="center",
+            fontsize=8.5,
             bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "0.6", "lw": 0.6},
             arrowprops={"arrowstyle": "-|>", "color": "0.2", "lw": 0.9, "shrinkA": 2, "shrinkB": 2},
             zorder=6,
@@ -448,21 +511,35 @@ def gamma_figure(result: RunAnalysis, colors: dict[str, Any]) -> Figure:
     for s in cs.locations:
         g = result.gamma_of(s)
         const = cs.is_constant(s)
-        ax.plot(result.t, g, color=colors.get(s), lw=3.2 if const else 1.6, alpha=0.7 if const else 1.0,
-                label=f"$\\gamma$ of {s}" + (" (constant)" if const else ""), zorder=2)
+        ax.plot(
+            result.t,
+            g,
+            color=colors.get(s),
+            lw=3.2 if const else 1.6,
+            alpha=0.7 if const else 1.0,
+            label=f"$\\gamma$ of {s}" + (" (constant)" if const else ""),
+            zorder=2,
+        )
         top = max(top, float(np.max(g)))
     ax.axhline(cfg.gamma_tol, color="0.15", ls="--", lw=1.0, label=f"$\\gamma_{{tol}}$ = {cfg.gamma_tol:g}")
     values: dict[float, float] = {}
     if type3:
-        ax.axhline(cfg.gamma_saf, color="0.15", ls=":", lw=1.2,
-                   label=f"$\\gamma_{{saf}}$ = {cfg.gamma_saf:g}")
+        ax.axhline(
+            cfg.gamma_saf, color="0.15", ls=":", lw=1.2, label=f"$\\gamma_{{saf}}$ = {cfg.gamma_saf:g}"
+        )
         top = max(top, cfg.gamma_saf)
         in3 = np.array([loc in type3 for loc in result.location])
         if in3.any() and others:
             total = np.sum([result.gamma_of(s) for s in others], axis=0)
             masked = np.where(in3, total, np.nan)
-            ax.plot(result.t, masked, color=colors.get(type3[0]), lw=1.2, ls="-.",
-                    label="sum of the others' $\\gamma$ (in " + ", ".join(type3) + ")")
+            ax.plot(
+                result.t,
+                masked,
+                color=colors.get(type3[0]),
+                lw=1.2,
+                ls="-.",
+                label="sum of the others' $\\gamma$ (in " + ", ".join(type3) + ")",
+            )
             for sw in result.switches:
                 if sw["source"] in type3:
                     t = float(sw["t"])
@@ -494,14 +571,23 @@ def error_figure(result: RunAnalysis, colors: dict[str, Any]) -> Figure:
         above = v[v > ERROR_FLOOR]
         low = 0.1 * float(np.percentile(above, 1)) if above.size else ERROR_FLOOR
         ax.set_ylim(max(ERROR_FLOOR / 3, low), max(10 * float(np.max(v)), 1e-14))
-        ax.text(0.02, 0.97, f"max {float(np.max(v)):.2e}", transform=ax.transAxes, ha="left", va="top",
-                fontsize=9, bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "0.7", "lw": 0.6})
+        ax.text(
+            0.02,
+            0.97,
+            f"max {float(np.max(v)):.2e}",
+            transform=ax.transAxes,
+            ha="left",
+            va="top",
+            fontsize=9,
+            bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "0.7", "lw": 0.6},
+        )
     fig.suptitle(_title(result, "end-effector tracking errors (dashed: switches)"))
     return fig
 
 
-def joints_figure(result: RunAnalysis, idx: list[int], colors: dict[str, Any], what: str,
-                  singular: bool = False) -> Figure:
+def joints_figure(
+    result: RunAnalysis, idx: list[int], colors: dict[str, Any], what: str, singular: bool = False
+) -> Figure:
     """Figs. 6/7 (9/10): positions (left) and rates (right) of the joints ``idx``; with
     ``singular``, the initial state's singular line θ = 0 and its crossings."""
     fig, (ax_q, ax_v) = _time_figure(result, 2, 11.0, 5.0, colors)
@@ -509,8 +595,12 @@ def joints_figure(result: RunAnalysis, idx: list[int], colors: dict[str, Any], w
     for n, i in enumerate(idx):
         name = result.joints[i]
         ax_q.plot(result.t, result.q[:, i], color=f"C{n}", label=f"{_tex(name)} ({_unit(result, i)})")
-        ax_v.plot(result.t, result.qdot[:, i], color=f"C{n}",
-                  label=f"{_tex(name, rate=True)} ({_unit(result, i, True)})")
+        ax_v.plot(
+            result.t,
+            result.qdot[:, i],
+            color=f"C{n}",
+            label=f"{_tex(name, rate=True)} ({_unit(result, i, True)})",
+        )
     ulab = " / ".join(sorted(units))
     vlab = " / ".join(sorted(f"{u}/s" for u in units))
     ax_q.set_ylabel(f"joint position ({ulab})")
@@ -519,22 +609,22 @@ def joints_figure(result: RunAnalysis, idx: list[int], colors: dict[str, Any], w
         _mark_singularity(ax_q, result, idx)
     for ax in (ax_q, ax_v):
         handles, _ = ax.get_legend_handles_labels()
-        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=min(3, len(handles)),
-                  frameon=False)
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncols=min(3, len(handles)), frameon=False)
     fig.suptitle(_title(result, what + " (dashed: switches)"))
     return fig
 
 
-def _singular_joint(result: RunAnalysis, idx: list[int],
-                    crossings: list[tuple[float, str]]) -> int | None:
+def _singular_joint(result: RunAnalysis, idx: list[int], crossings: list[tuple[float, str]]) -> int | None:
     """The revolute joint closest to 0 (mod π) at the initial state's singularity crossings."""
     rev = [i for i in idx if result.case_study.chain.is_revolute[i]]
     if not rev:
         return None
     if not crossings:
         return next((i for i in rev if result.joints[i] == "q2"), None)
-    score = {i: sum(abs(math.sin(float(np.interp(t, result.t, result.q[:, i])))) for t, _ in crossings)
-             for i in rev}
+    score = {
+        i: sum(abs(math.sin(float(np.interp(t, result.t, result.q[:, i])))) for t, _ in crossings)
+        for i in rev
+    }
     return min(score, key=lambda i: score[i])
 
 
@@ -565,16 +655,32 @@ def _mark_singularity(ax: Axes, result: RunAnalysis, idx: list[int]) -> None:
         else:
             groups.append((loc, [t], [v]))
     for loc, gts, gvs in groups:
-        ax.annotate(f"in {loc}", xy=(float(np.mean(gts)), min(gvs)), xytext=(0, -10),
-                    textcoords="offset points", ha="center", va="top", fontsize=8.5, zorder=6,
-                    color=_darker(state_colors(result).get(loc, "0.1")),
-                    bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.85})
+        ax.annotate(
+            f"in {loc}",
+            xy=(float(np.mean(gts)), min(gvs)),
+            xytext=(0, -10),
+            textcoords="offset points",
+            ha="center",
+            va="top",
+            fontsize=8.5,
+            zorder=6,
+            color=_darker(state_colors(result).get(loc, "0.1")),
+            bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.85},
+        )
 
 
 # -- the animation -----------------------------------------------------------------------------
 
-def write_animation(result: RunAnalysis, path: Path, colors: dict[str, Any], *,
-                    frames: int = GIF_FRAMES, fps: int = GIF_FPS, dpi: int = GIF_DPI) -> Path:
+
+def write_animation(
+    result: RunAnalysis,
+    path: Path,
+    colors: dict[str, Any],
+    *,
+    frames: int = GIF_FRAMES,
+    fps: int = GIF_FPS,
+    dpi: int = GIF_DPI,
+) -> Path:
     """The robot moving with its end-effector trace and the active state, as a GIF (atomic).
 
     The static part of the figure is rendered once; each frame restores it and draws only
@@ -588,24 +694,39 @@ def write_animation(result: RunAnalysis, path: Path, colors: dict[str, Any], *,
     aspect = (y1 - y0) / (x1 - x0)
     fig = new_figure(7.2, min(8.0, max(3.5, 0.8 * 7.2 * aspect + 0.8)))
     ax = fig.add_subplot()
-    ax.plot(result.pose_d[:, 0], result.pose_d[:, 1], color="0.75", lw=4.0, solid_capstyle="round",
-            zorder=1)
+    ax.plot(result.pose_d[:, 0], result.pose_d[:, 1], color="0.75", lw=4.0, solid_capstyle="round", zorder=1)
     base_xy = _base_xy(result)
     (trace,) = ax.plot([], [], color="0.1", lw=1.4, zorder=2)
     (btrace,) = ax.plot([], [], color="0.4", lw=1.0, ls="--", zorder=2)
     robot = _RobotArtist(ax, result, zorder=3.0)
-    label = ax.text(0.02, 0.97, "", transform=ax.transAxes, ha="left", va="top", fontsize=11,
-                    fontweight="bold", bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "0.6"},
-                    zorder=10)
+    label = ax.text(
+        0.02,
+        0.97,
+        "",
+        transform=ax.transAxes,
+        ha="left",
+        va="top",
+        fontsize=11,
+        fontweight="bold",
+        bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "0.6"},
+        zorder=10,
+    )
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.set_aspect("equal", adjustable="box")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(_title(result, "animation"))
-    fig.legend(handles=[Patch(color=colors[s], label=_state_label(result, s))
-                        for s in result.case_study.locations if s in colors],
-               loc="outside lower center", ncols=2, frameon=False)
+    fig.legend(
+        handles=[
+            Patch(color=colors[s], label=_state_label(result, s))
+            for s in result.case_study.locations
+            if s in colors
+        ],
+        loc="outside lower center",
+        ncols=2,
+        frameon=False,
+    )
     t0, t1 = _time_span(result)
     times = np.linspace(t0, t1, frames)
 
@@ -644,13 +765,15 @@ def write_animation(result: RunAnalysis, path: Path, colors: dict[str, Any], *,
     palette = montage.quantize(colors=255, method=Image.Quantize.MEDIANCUT)
     pal = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in rgb]
     with atomic_path(path, suffix=".gif") as tmp:
-        pal[0].save(tmp, format="GIF", save_all=True, append_images=pal[1:],
-                    duration=round(1000 / fps), loop=0)
+        pal[0].save(
+            tmp, format="GIF", save_all=True, append_images=pal[1:], duration=round(1000 / fps), loop=0
+        )
     fig.clear()
     return path
 
 
 # -- entry point -------------------------------------------------------------------------------
+
 
 def write_figures(result: RunAnalysis, out_dir: Path, *, gif: bool = True, dpi: int = 150) -> list[Path]:
     """Write the case-study figures of ``result`` into ``out_dir`` (created if missing).
@@ -672,11 +795,26 @@ def write_figures(result: RunAnalysis, out_dir: Path, *, gif: bool = True, dpi: 
             ("error", lambda: error_figure(result, colors)),
         ]
         if base:
-            figures.append(("base_joints", lambda: joints_figure(
-                result, base, colors, "base joints " + ", ".join(_tex(result.joints[i]) for i in base))))
-        figures.append(("arm_joints", lambda: joints_figure(
-            result, arm, colors, "arm joints " + ", ".join(_tex(result.joints[i]) for i in arm),
-            singular=True)))
+            figures.append(
+                (
+                    "base_joints",
+                    lambda: joints_figure(
+                        result, base, colors, "base joints " + ", ".join(_tex(result.joints[i]) for i in base)
+                    ),
+                )
+            )
+        figures.append(
+            (
+                "arm_joints",
+                lambda: joints_figure(
+                    result,
+                    arm,
+                    colors,
+                    "arm joints " + ", ".join(_tex(result.joints[i]) for i in arm),
+                    singular=True,
+                ),
+            )
+        )
         for name, make in figures:
             fig = make()
             written.append(save_figure(fig, out / f"{prefix}_{name}.png", dpi=dpi))

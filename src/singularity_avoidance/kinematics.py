@@ -51,9 +51,13 @@ def rotation(theta: float) -> FloatArray:
     return np.array([[c, -s], [s, c]])
 
 
-def forward_kinematics(is_revolute: npt.ArrayLike, offsets: FloatArray, axes: FloatArray,
-                       end_effector_offset: Sequence[float] | FloatArray,
-                       q: Sequence[float] | FloatArray) -> ChainGeometry:
+def forward_kinematics(
+    is_revolute: npt.ArrayLike,
+    offsets: FloatArray,
+    axes: FloatArray,
+    end_effector_offset: Sequence[float] | FloatArray,
+    q: Sequence[float] | FloatArray,
+) -> ChainGeometry:
     """Forward kinematics from geometry arrays (see :class:`ChainGeometry`).
 
     ``offsets`` and ``axes`` (n, 2) are in the previous moving frames; ``axes`` unit.
@@ -84,8 +88,7 @@ def forward_kinematics(is_revolute: npt.ArrayLike, offsets: FloatArray, axes: Fl
 
 def chain_geometry(chain: PlanarChain, q: Sequence[float] | FloatArray) -> ChainGeometry:
     """World-frame geometry of ``chain`` at posture ``q`` (joint order)."""
-    return forward_kinematics(chain.is_revolute, chain.offsets, chain.axes,
-                              chain.end_effector_offset, q)
+    return forward_kinematics(chain.is_revolute, chain.offsets, chain.axes, chain.end_effector_offset, q)
 
 
 def end_effector_pose(chain: PlanarChain, q: Sequence[float] | FloatArray) -> FloatArray:

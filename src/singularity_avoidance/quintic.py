@@ -25,8 +25,7 @@ __all__ = ["Quintic", "quintic_coefficients"]
 FloatArray = npt.NDArray[np.float64]
 
 
-def quintic_coefficients(p0: float, v0: float, a0: float, pf: float,
-                         duration: float) -> FloatArray:
+def quintic_coefficients(p0: float, v0: float, a0: float, pf: float, duration: float) -> FloatArray:
     """Coefficients ``[c0, …, c5]`` (ascending powers of τ) of the rest-to-rest quintic."""
     if not (math.isfinite(duration) and duration > 0.0):
         raise ValueError(f"duration must be finite and positive, got {duration!r}")

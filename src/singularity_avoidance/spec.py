@@ -69,8 +69,10 @@ class RobotDocument:
 
     def kinematic_states(self) -> dict[str, KinematicState]:
         """Build every named state (raises ``SingularSecondaryError`` at a singular q_sv)."""
-        return {name: KinematicState.build(self.chain, name, s.secondary, s.vicinity)
-                for name, s in self.states.items()}
+        return {
+            name: KinematicState.build(self.chain, name, s.secondary, s.vicinity)
+            for name, s in self.states.items()
+        }
 
 
 # ----------------------------------------------------------------------------- locating
@@ -83,8 +85,7 @@ def _format_path(path: Path) -> str:
     return out or "(top level)"
 
 
-def _node_at(root: yaml.Node | None, path: Path, *, key_node: bool = False
-             ) -> tuple[yaml.Node | None, Path]:
+def _node_at(root: yaml.Node | None, path: Path, *, key_node: bool = False) -> tuple[yaml.Node | None, Path]:
     """Deepest node along ``path`` and the part of ``path`` that was found.
 
     With ``key_node``, a path ending in a mapping key gives the key's node (for errors about
@@ -99,8 +100,7 @@ def _node_at(root: yaml.Node | None, path: Path, *, key_node: bool = False
                 if isinstance(key, yaml.ScalarNode) and key.value == str(part):
                     child = key if key_node and i == len(path) - 1 else value
                     break
-        elif (isinstance(node, yaml.SequenceNode) and isinstance(part, int)
-              and 0 <= part < len(node.value)):
+        elif isinstance(node, yaml.SequenceNode) and isinstance(part, int) and 0 <= part < len(node.value):
             child = node.value[part]
         if child is None:
             break
@@ -137,14 +137,14 @@ def _model_at(model: Any, path: Path) -> Any:
             else:
                 return None
     while typing.get_origin(current) in (typing.Union, types.UnionType):
-        models = [a for a in typing.get_args(current) if isinstance(a, type)
-                  and issubclass(a, BaseModel)]
+        models = [a for a in typing.get_args(current) if isinstance(a, type) and issubclass(a, BaseModel)]
         current = models[0] if models else None
     return current if isinstance(current, type) and issubclass(current, BaseModel) else None
 
 
-def _pydantic_problems(exc: ValidationError, model: type[BaseModel], data: Any,
-                       root_path: Path) -> list[tuple[Path, str]]:
+def _pydantic_problems(
+    exc: ValidationError, model: type[BaseModel], data: Any, root_path: Path
+) -> list[tuple[Path, str]]:
     out: list[tuple[Path, str]] = []
     for err in exc.errors():
         loc: Path = tuple(err["loc"])
@@ -186,8 +186,7 @@ def parse_robot_document(text: str, filename: str = "<string>") -> RobotDocument
         mark = getattr(exc, "problem_mark", None)
         line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
         problem = getattr(exc, "problem", None) or str(exc)
-        raise SpecError([f"{filename}:{line}:{col}: (top level): invalid YAML: {problem}"]
-                        ) from exc
+        raise SpecError([f"{filename}:{line}:{col}: (top level): invalid YAML: {problem}"]) from exc
     if not isinstance(data, dict):
         raise SpecError([_locate(filename, root, (), "a spec file is a mapping")])
     document, problems = robot_document_from_data(data, filename)
@@ -197,8 +196,9 @@ def parse_robot_document(text: str, filename: str = "<string>") -> RobotDocument
     return document
 
 
-def robot_document_from_data(data: Mapping[str, Any], filename: str = "<string>"
-                             ) -> tuple[RobotDocument | None, list[tuple[Path, str]]]:
+def robot_document_from_data(
+    data: Mapping[str, Any], filename: str = "<string>"
+) -> tuple[RobotDocument | None, list[tuple[Path, str]]]:
     """Validate the ``robot:`` and ``states:`` sections of plain ``data``.
 
     Returns the document (``None`` when invalid) and the problems as ``(path, message)``.
@@ -229,26 +229,33 @@ def robot_document_from_data(data: Mapping[str, Any], filename: str = "<string>"
         states[str(state_name)] = state
         if section is None:
             continue
-        problems += [((*where, "secondary", *p), m)
-                     for p, m in secondary_problems(state.secondary, names)]
+        problems += [((*where, "secondary", *p), m) for p, m in secondary_problems(state.secondary, names)]
         for joint in state.vicinity:
             if joint not in names:
-                problems.append(((*where, "vicinity", joint),
-                                 f"unknown joint {joint!r}; joints: {known_list(set(names))}"))
+                problems.append(
+                    (
+                        (*where, "vicinity", joint),
+                        f"unknown joint {joint!r}; joints: {known_list(set(names))}",
+                    )
+                )
     if section is not None and section.initial_secondary is None and not states and not problems:
-        problems.append((("robot",), "no initial kinematic state: give "
-                         "robot.initial_secondary or at least one entry in states"))
+        problems.append(
+            (
+                ("robot",),
+                "no initial kinematic state: give robot.initial_secondary or at least one entry in states",
+            )
+        )
     if problems:
         return None, problems
     assert section is not None
     chain = PlanarChain.from_section(section)
-    initial = (tuple(section.initial_secondary) if section.initial_secondary is not None
-               else tuple(next(iter(states.values())).secondary))
+    initial = (
+        tuple(section.initial_secondary)
+        if section.initial_secondary is not None
+        else tuple(next(iter(states.values())).secondary)
+    )
     name = data.get("name")
-    return RobotDocument(filename, str(name) if name is not None else None, chain, initial,
-                         states), []
-
-
+    return RobotDocument(filename, str(name) if name is not None else None, chain, initial, states), []
 
 
 def load_robot_document(path: str | FilePath) -> RobotDocument:
@@ -257,8 +264,7 @@ def load_robot_document(path: str | FilePath) -> RobotDocument:
     try:
         text = FilePath(path).read_text(encoding="utf-8")
     except OSError as exc:
-        raise SpecError([f"{filename}:1:1: (top level): cannot read file: {exc.strerror}"]
-                        ) from exc
+        raise SpecError([f"{filename}:1:1: (top level): cannot read file: {exc.strerror}"]) from exc
     return parse_robot_document(text, filename)
 
 

@@ -100,9 +100,13 @@ class SecondarySet:
 
     def as_dict(self) -> dict[str, Any]:
         """JSON row: secondary, determinant (str), depends_on, type, latex."""
-        return {"secondary": list(self.secondary), "determinant": str(self.determinant),
-                "depends_on": list(self.depends_on), "type": str(self.type),
-                "latex": self.latex}
+        return {
+            "secondary": list(self.secondary),
+            "determinant": str(self.determinant),
+            "depends_on": list(self.depends_on),
+            "type": str(self.type),
+            "latex": self.latex,
+        }
 
 
 def secondary_sets(chain: PlanarChain) -> list[tuple[str, ...]]:
@@ -110,8 +114,7 @@ def secondary_sets(chain: PlanarChain) -> list[tuple[str, ...]]:
     return list(combinations(chain.names, 3))
 
 
-def analyse_secondary_sets(chain: PlanarChain,
-                           cache: DeterminantCache | None = None) -> CacheEntry:
+def analyse_secondary_sets(chain: PlanarChain, cache: DeterminantCache | None = None) -> CacheEntry:
     """Symbolic det, dependence and ≡ 0 flag of every secondary set (cached when ``cache``)."""
     if cache is not None:
         found = cache.get(chain)
@@ -132,8 +135,13 @@ def analyse_secondary_sets(chain: PlanarChain,
     return entry
 
 
-def classify_type(depends_on: Sequence[str], identically_zero: bool, initial_depends: Sequence[str],
-                  *, is_initial: bool = False) -> StateType:
+def classify_type(
+    depends_on: Sequence[str],
+    identically_zero: bool,
+    initial_depends: Sequence[str],
+    *,
+    is_initial: bool = False,
+) -> StateType:
     """Type of a set from its dependence D and the initial dependence J0 (module table)."""
     if is_initial:
         return StateType.INITIAL
@@ -152,13 +160,15 @@ def classify_type(depends_on: Sequence[str], identically_zero: bool, initial_dep
 def _canonical_set(chain: PlanarChain, secondary: Sequence[str]) -> tuple[str, ...]:
     problems = secondary_problems(secondary, chain.names)
     if problems:
-        raise UnknownJointError("secondary set " + ", ".join(secondary) + ": "
-                                + "; ".join(m for _, m in problems))
+        raise UnknownJointError(
+            "secondary set " + ", ".join(secondary) + ": " + "; ".join(m for _, m in problems)
+        )
     return tuple(sorted(secondary, key=chain.index))
 
 
-def classify(chain: PlanarChain, initial_secondary: Sequence[str], *,
-             cache: DeterminantCache | None = None) -> list[SecondarySet]:
+def classify(
+    chain: PlanarChain, initial_secondary: Sequence[str], *, cache: DeterminantCache | None = None
+) -> list[SecondarySet]:
     """Classify every secondary set of ``chain`` relative to ``initial_secondary``.
 
     Raises :class:`SingularSecondaryError` if the initial set is always singular.
@@ -167,22 +177,37 @@ def classify(chain: PlanarChain, initial_secondary: Sequence[str], *,
     entry = analyse_secondary_sets(chain, cache)
     _, j0, zero0 = entry[initial]
     if zero0:
-        raise SingularSecondaryError("initial", initial, chain.as_mapping(chain.initial),
-                                     "its determinant is identically zero")
-    return [SecondarySet(sec, det, dep,
-                         classify_type(dep, zero, j0, is_initial=sec == initial))
-            for sec, (det, dep, zero) in entry.items()]
+        raise SingularSecondaryError(
+            "initial", initial, chain.as_mapping(chain.initial), "its determinant is identically zero"
+        )
+    return [
+        SecondarySet(sec, det, dep, classify_type(dep, zero, j0, is_initial=sec == initial))
+        for sec, (det, dep, zero) in entry.items()
+    ]
 
 
-def secondary_determinant(chain: PlanarChain, secondary: Sequence[str], q: Posture, *,
-                          reference: Posture = (0.0, 0.0), sign: float = 1.0) -> float:
+def secondary_determinant(
+    chain: PlanarChain,
+    secondary: Sequence[str],
+    q: Posture,
+    *,
+    reference: Posture = (0.0, 0.0),
+    sign: float = 1.0,
+) -> float:
     """Numeric det Ns at posture ``q``, columns in the order of ``secondary``."""
     network = robot_network_matrix(chain, q, reference=reference, sign=sign)
     return float(np.linalg.det(network[:, chain.indices(secondary)]))
 
 
-def gamma(chain: PlanarChain, secondary: Sequence[str], q: Posture, q_sv: Posture, *,
-          state: str | None = None, rtol: float = DEFAULT_RTOL) -> float:
+def gamma(
+    chain: PlanarChain,
+    secondary: Sequence[str],
+    q: Posture,
+    q_sv: Posture,
+    *,
+    state: str | None = None,
+    rtol: float = DEFAULT_RTOL,
+) -> float:
     """Performance index ``γ = |det Ns(q)| / |det Ns(q_sv)|`` (eq. 7).
 
     Raises :class:`SingularSecondaryError` when Ns is singular at ``q_sv``.
@@ -190,8 +215,9 @@ def gamma(chain: PlanarChain, secondary: Sequence[str], q: Posture, q_sv: Postur
     return KinematicState.build(chain, state or "?", secondary, q_sv, rtol=rtol).gamma(q)
 
 
-def alpha(chain: PlanarChain, secondary: Sequence[str], q: Posture, q_sv: Posture, *,
-          state: str | None = None) -> float:
+def alpha(
+    chain: PlanarChain, secondary: Sequence[str], q: Posture, q_sv: Posture, *, state: str | None = None
+) -> float:
     """Reactive control ``α = 1/γ`` (eq. 8); ``inf`` where γ = 0."""
     g = gamma(chain, secondary, q, q_sv, state=state)
     return math.inf if g == 0.0 else 1.0 / g
@@ -211,9 +237,15 @@ class KinematicState:
     det_vicinity: float
 
     @classmethod
-    def build(cls, chain: PlanarChain, name: str, secondary: Sequence[str],
-              vicinity: Posture | Mapping[str, float] | None = None, *,
-              rtol: float = DEFAULT_RTOL) -> KinematicState:
+    def build(
+        cls,
+        chain: PlanarChain,
+        name: str,
+        secondary: Sequence[str],
+        vicinity: Posture | Mapping[str, float] | None = None,
+        *,
+        rtol: float = DEFAULT_RTOL,
+    ) -> KinematicState:
         """State ``name``; ``vicinity`` is a posture array or a name → value mapping over
         the initial posture (``None``: the initial posture)."""
         sec = tuple(secondary)
@@ -224,10 +256,8 @@ class KinematicState:
             q_sv = np.asarray(vicinity, dtype=float)
         network = robot_network_matrix(chain, q_sv)
         ns = network[:, chain.indices(sec)]
-        check_nonsingular(ns, state=name, secondary=sec, posture=chain.as_mapping(q_sv),
-                          rtol=rtol)
-        return cls(name, chain, sec, tuple(float(v) for v in q_sv),
-                   float(np.linalg.det(ns)))
+        check_nonsingular(ns, state=name, secondary=sec, posture=chain.as_mapping(q_sv), rtol=rtol)
+        return cls(name, chain, sec, tuple(float(v) for v in q_sv), float(np.linalg.det(ns)))
 
     def determinant(self, q: Posture) -> float:
         """Numeric det Ns at posture ``q``."""

@@ -50,10 +50,8 @@ def _exact(value: float) -> sp.Expr:
     return sp.Rational(repr(float(value)))
 
 
-def _offset_expr(offset: tuple[float, float],
-                 symbols: tuple[str | None, str | None]) -> sp.Matrix:
-    return sp.Matrix([sp.Symbol(s, real=True) if s is not None else sp.Integer(0)
-                      for s in symbols])
+def _offset_expr(offset: tuple[float, float], symbols: tuple[str | None, str | None]) -> sp.Matrix:
+    return sp.Matrix([sp.Symbol(s, real=True) if s is not None else sp.Integer(0) for s in symbols])
 
 
 def _rotate(theta: sp.Expr, v: sp.Matrix) -> sp.Matrix:
@@ -97,8 +95,9 @@ def canonical_trig(expr: sp.Expr, max_rounds: int = 10) -> sp.Expr:
     return current
 
 
-def symbolic_determinant(chain: PlanarChain, secondary: Sequence[str],
-                         network: sp.Matrix | None = None) -> sp.Expr:
+def symbolic_determinant(
+    chain: PlanarChain, secondary: Sequence[str], network: sp.Matrix | None = None
+) -> sp.Expr:
     """Canonical det Ns of the secondary joints ``secondary`` (columns in the given order)."""
     full = symbolic_robot_network(chain) if network is None else network
     ns = sp.Matrix.hstack(*[full[:, chain.index(name)] for name in secondary])

@@ -33,8 +33,7 @@ FloatArray = npt.NDArray[np.float64]
 ArrayLike2 = Sequence[float] | FloatArray
 
 
-def revolute_twist(point: ArrayLike2, reference: ArrayLike2 = (0.0, 0.0),
-                   sign: float = 1.0) -> FloatArray:
+def revolute_twist(point: ArrayLike2, reference: ArrayLike2 = (0.0, 0.0), sign: float = 1.0) -> FloatArray:
     """Normalized screw ``[1, s(p_y − O_y), −s(p_x − O_x)]`` of a revolute joint at ``point``."""
     px, py = float(point[0]) - float(reference[0]), float(point[1]) - float(reference[1])
     return np.array([1.0, sign * py, -sign * px])
@@ -45,8 +44,13 @@ def prismatic_twist(axis: ArrayLike2, sign: float = 1.0) -> FloatArray:
     return np.array([0.0, sign * float(axis[0]), sign * float(axis[1])])
 
 
-def joint_twists(is_revolute: npt.ArrayLike, points: FloatArray, axes: FloatArray,
-                 reference: ArrayLike2 = (0.0, 0.0), sign: float = 1.0) -> FloatArray:
+def joint_twists(
+    is_revolute: npt.ArrayLike,
+    points: FloatArray,
+    axes: FloatArray,
+    reference: ArrayLike2 = (0.0, 0.0),
+    sign: float = 1.0,
+) -> FloatArray:
     """(3, n) matrix of normalized screws, one column per joint.
 
     ``points`` (n, 2) are the revolute joints' axis points and ``axes`` (n, 2) the prismatic

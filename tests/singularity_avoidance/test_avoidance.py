@@ -12,7 +12,7 @@ import pytest
 from hybrid_automata.expressions import condition_text
 from hybrid_automata.spec import load_spec
 from singularity_avoidance.analysis import case_study_of
-from singularity_avoidance.avoidance import PLAN_FIELDS, _Dynamics, plan_name, quintic_rate
+from singularity_avoidance.avoidance import PLAN_FIELDS, AvoidanceDynamics, plan_name, quintic_rate
 
 from .case_runs import (
     A1,
@@ -126,7 +126,7 @@ def test_four_state_automaton_structure() -> None:
 def test_gamma_matches_the_closed_form_determinants() -> None:
     """γ0 = |sin q2| / sin 0.78 (det = a1 a2 sin q2) and γ2 = |cos(φ+q1)| / cos 1.15."""
     cs = case_study_of(load_spec(SPEC_FILES["four_states"]).automaton)
-    dyn = _Dynamics(cs)
+    dyn = AvoidanceDynamics(cs)
     rng = np.random.default_rng(0)
     for q in rng.uniform(-3, 3, size=(20, 6)):
         assert dyn.gamma("q0", q) == pytest.approx(abs(math.sin(q[4])) / math.sin(0.78), rel=1e-9, abs=1e-12)
@@ -169,7 +169,7 @@ def test_tracking_error_below_1e6_over_25_s(run: CaseRun) -> None:
 def test_active_state_invariant_holds(run: CaseRun) -> None:
     """γ of the active state ≥ γ_tol − 1e-6; in the type-3 state Σ others ≤ γ_saf + 1e-6."""
     cs = run.analysis.case_study
-    dyn = _Dynamics(cs)
+    dyn = AvoidanceDynamics(cs)
     tol = cs.config.gamma_tol
     checked = 0
     for seg in run.trajectory.segments:
@@ -189,7 +189,7 @@ def test_joint_velocities_continuous_by_finite_differences(run: CaseRun) -> None
     the rate just after it (dense output of the segment entered), within 1e-6."""
     segs = run.trajectory.segments
     cs = run.analysis.case_study
-    dyn = _Dynamics(cs)
+    dyn = AvoidanceDynamics(cs)
     assert len(run.trajectory.jumps) == len(segs) - 1 >= 3
     for k, jp in enumerate(run.trajectory.jumps):
         left = one_sided_rate(segs[k], jp.t, "left")[:6]
@@ -209,7 +209,7 @@ def test_joint_velocities_continuous_by_finite_differences(run: CaseRun) -> None
 def test_velocity_jump_would_be_detected(three: CaseRun) -> None:
     """Control: restarting the new quintics from rest (v0 = a0 = 0) makes the rates jump."""
     cs = three.analysis.case_study
-    dyn = _Dynamics(cs)
+    dyn = AvoidanceDynamics(cs)
     jp = three.trajectory.jumps[0]
     before = three.automaton.state_vector(jp.state_before)
     after = three.automaton.state_vector(jp.state_after)
@@ -226,7 +226,7 @@ def _plan(state: dict[str, float], joint: str) -> tuple[float, ...]:
 
 def test_resets_start_quintics_at_the_current_position_velocity_acceleration(run: CaseRun) -> None:
     cs = run.analysis.case_study
-    dyn = _Dynamics(cs)
+    dyn = AvoidanceDynamics(cs)
     segs = run.trajectory.segments
     for k, jp in enumerate(run.trajectory.jumps):
         if cs.is_constant(jp.target):
@@ -279,7 +279,7 @@ def test_recovery_home_sends_the_arm_to_its_initial_posture(three: CaseRun) -> N
     assert cs.config.recovery.mode == "home"
     jp = three.trajectory.jumps[1]
     assert (jp.source, jp.target) == ("q1", "q3")
-    dyn = _Dynamics(cs)
+    dyn = AvoidanceDynamics(cs)
     before = three.automaton.state_vector(jp.state_before)
     rates = dyn.joint_rates("q1", jp.t, before)
     for j in ("q1", "q2", "q3"):  # every arm joint is primary in q3

@@ -19,7 +19,7 @@ from hybrid_automata.simulate import simulate
 from hybrid_automata.spec import load_spec
 from hybrid_automata.verify import Range, strategy_for
 from singularity_avoidance.analysis import case_study_of
-from singularity_avoidance.avoidance import _Dynamics
+from singularity_avoidance.avoidance import AvoidanceDynamics
 
 from .case_runs import JOINTS, SPEC_FILES, forward_kinematics, one_sided_rate
 
@@ -43,7 +43,7 @@ def test_invariants_velocity_continuity_and_tracking(q1: float, q2: float, scale
     assert traj.termination.cause == "t_end"
     assert traj.t_final == T_END
     ca = CompiledAutomaton(automaton)
-    dyn = _Dynamics(cs)
+    dyn = AvoidanceDynamics(cs)
     invariants = {loc.name: loc.invariant for loc in automaton.locations}
 
     # each location's invariant holds while it is active, and the tracking error is small
