@@ -387,6 +387,11 @@ def build_automaton(cs: CaseStudy) -> HybridAutomaton:
         parameters=parameters,
         signals=tuple(signals),
         description=cs.description,
-        metadata={"plugin": "singularity_avoidance", "joints": list(names), "case_study": cs},
+        metadata={
+            "plugin": "singularity_avoidance",
+            "joints": list(names),
+            "plot_variables": list(names),
+            "case_study": cs,
+        },
         breakpoints=dyn.breakpoints,
     )

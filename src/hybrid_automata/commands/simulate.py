@@ -16,7 +16,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TextIO
 
-from ..errors import InvalidOptionError, SpecError
+from ..errors import InvalidOptionError, SpecError, known_list
+from ..model import HybridAutomaton
 from ..simulate import SOLVE_IVP_METHODS
 from ..trajectory import Trajectory
 
@@ -24,6 +25,20 @@ __all__ = ["FAILED_CAUSES", "register", "run", "summary"]
 
 #: Termination causes that make ``hybrid simulate`` exit with 1.
 FAILED_CAUSES = frozenset({"blocked", "solver_failure", "non_finite"})
+
+
+def _plot_variables(args: argparse.Namespace, automaton: HybridAutomaton) -> list[str] | None:
+    """``--plot-vars`` if given, else the automaton's ``metadata["plot_variables"]``, else all."""
+    if args.plot_vars:
+        names = [v.strip() for v in args.plot_vars.split(",") if v.strip()]
+        unknown = [v for v in names if v not in automaton.variables]
+        if unknown:
+            raise InvalidOptionError(
+                f"--plot-vars: unknown variable {unknown[0]!r}; variables: {known_list(automaton.variables)}"
+            )
+        return names
+    chosen = automaton.metadata.get("plot_variables")
+    return [str(v) for v in chosen] if chosen else None
 
 
 def register(subparsers: Any) -> None:
@@ -57,6 +72,11 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--json", metavar="PATH|-", help="write the run as JSON (- for stdout)")
     parser.add_argument("--csv", metavar="PATH", help="write the integrator points as CSV")
     parser.add_argument("--plot", metavar="PATH", help="draw the run (png, svg, pdf, ...)")
+    parser.add_argument(
+        "--plot-vars",
+        metavar="A,B,...",
+        help="variables to draw with --plot (default: the automaton's metadata 'plot_variables', else all)",
+    )
     parser.set_defaults(handler=run)
 
 
@@ -120,6 +140,7 @@ def run(args: argparse.Namespace) -> int:
         overrides[name] = value
     _check_outputs(args, args.spec)
     spec = load_spec(args.spec, overrides=overrides, t_end=args.t_end)
+    plot_vars = _plot_variables(args, spec.automaton) if args.plot else None
     options = spec.options
     if args.method:
         try:
@@ -142,7 +163,7 @@ def run(args: argparse.Namespace) -> int:
         if args.plot:
             from ..plot import plot_trajectory
 
-            plot_trajectory(traj, args.plot)
+            plot_trajectory(traj, args.plot, variables=plot_vars)
     except OSError as exc:
         print(f"hybrid simulate: error: cannot write output: {exc}", file=sys.stderr)
         return 2

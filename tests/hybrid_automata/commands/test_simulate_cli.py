@@ -144,3 +144,19 @@ def test_progress_bar_only_on_a_terminal(
     assert "t=5" in capsys.readouterr().err
     monkeypatch.setattr(sys.stderr, "isatty", lambda: False, raising=False)
     assert simulate_cmd._progress(0.0, 10.0)[0] is None
+
+
+def test_plot_vars_choose_the_drawn_variables(tmp_path: Path) -> None:
+    out = tmp_path / "x.png"
+    res = hybrid("simulate", str(SPECS / "bouncing_ball.yaml"), "--plot", str(out), "--plot-vars", "x")
+    assert res.returncode == 0, res.stderr
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_unknown_plot_var_is_invalid_before_the_run(tmp_path: Path) -> None:
+    out = tmp_path / "x.png"
+    res = hybrid("simulate", str(SPECS / "bouncing_ball.yaml"), "--plot", str(out), "--plot-vars", "x,w")
+    assert res.returncode == 2
+    assert "--plot-vars: unknown variable 'w'; variables: v, x" in res.stderr
+    assert "Traceback" not in res.stderr
+    assert not out.exists()
