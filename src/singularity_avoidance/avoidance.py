@@ -41,7 +41,8 @@ from hybrid_automata.model import (
 
 from .chain import PlanarChain
 from .config import AvoidanceSpec
-from .davies import network_matrix, solve_secondary
+from .davies import network_from_geometry, solve_secondary
+from .kinematics import chain_geometry
 from .states import KinematicState
 from .task import EndEffectorTask
 
@@ -81,9 +82,11 @@ def quintic_rate(t: float, t0: float, p0: float, v0: float, a0: float, pf: float
 
 
 class RobotKinematics:
-    """Memoised kinematics of one chain: network matrix and end-effector pose at a posture.
+    """Memoised kinematics of one chain at the last posture asked for: forward kinematics,
+    network matrix and end-effector pose are computed once per posture.
 
-    Guards evaluate several γ at the same posture; the memo computes the network matrix once.
+    The flow needs the pose and the network matrix at the same posture, and the guards
+    evaluate several γ there; without the memo each would redo the forward kinematics.
     """
 
     def __init__(self, chain: PlanarChain) -> None:
@@ -91,20 +94,26 @@ class RobotKinematics:
         self.n = chain.n
         self._key: bytes = b""
         self._network: FloatArray = np.zeros((3, chain.n + 3))
+        self._pose: FloatArray = np.zeros(3)
 
-    def network(self, q: FloatArray) -> FloatArray:
-        """(3, n+3) network matrix ``[$_1 … $_n −$φe −$ye −$xe]`` at ``q``."""
+    def _update(self, q: FloatArray) -> None:
         key = q.tobytes()
         if key != self._key:
-            self._network = network_matrix(self.chain, q)
+            geometry = chain_geometry(self.chain, q)
+            self._network = network_from_geometry(self.chain, geometry)
+            self._pose = np.asarray(geometry.end_effector, dtype=float)
             self._key = key
+
+    def network(self, q: FloatArray) -> FloatArray:
+        """(3, n+3) network matrix ``[$_1 … $_n −$φe −$ye −$xe]`` at ``q`` (as
+        :func:`~singularity_avoidance.davies.network_matrix`, reference point at the origin)."""
+        self._update(q)
         return self._network
 
     def pose(self, q: FloatArray) -> FloatArray:
-        """End-effector pose ``[x_e, y_e, φ_e]`` at ``q``; read off the virtual columns."""
-        from .kinematics import end_effector_pose
-
-        return end_effector_pose(self.chain, q)
+        """End-effector pose ``[x_e, y_e, φ_e]`` at ``q`` (m, m, rad)."""
+        self._update(q)
+        return self._pose.copy()
 
     def det(self, secondary_idx: Sequence[int], q: FloatArray) -> float:
         return float(np.linalg.det(self.network(q)[:, list(secondary_idx)]))

@@ -20,7 +20,7 @@ import numpy.typing as npt
 
 from hybrid_automata.errors import HybridAutomatonError
 from singularity_avoidance.chain import PlanarChain
-from singularity_avoidance.kinematics import chain_geometry
+from singularity_avoidance.kinematics import ChainGeometry, chain_geometry
 from singularity_avoidance.twists import joint_twists, prismatic_twist, revolute_twist
 
 __all__ = [
@@ -30,6 +30,7 @@ __all__ = [
     "check_nonsingular",
     "column_names",
     "joint_rates",
+    "network_from_geometry",
     "network_matrix",
     "robot_network_matrix",
     "solve_secondary",
@@ -96,7 +97,13 @@ def network_matrix(
     chain: PlanarChain, q: Point, *, reference: Point = (0.0, 0.0), sign: float = 1.0
 ) -> FloatArray:
     """(3, n + 3) network matrix ``[$_1 … $_n −$φe −$ye −$xe]`` at posture ``q``."""
-    geometry = chain_geometry(chain, q)
+    return network_from_geometry(chain, chain_geometry(chain, q), reference=reference, sign=sign)
+
+
+def network_from_geometry(
+    chain: PlanarChain, geometry: ChainGeometry, *, reference: Point = (0.0, 0.0), sign: float = 1.0
+) -> FloatArray:
+    """The network matrix of :func:`network_matrix` from already computed forward kinematics."""
     robot = joint_twists(chain.is_revolute, geometry.points, geometry.axes, reference, sign)
     virtual = virtual_twists(geometry.end_effector, reference=reference, sign=sign)
     return np.hstack([robot, -virtual])
