@@ -475,6 +475,8 @@ def _validate_document(
             broken.add(loc[1])
         elif loc and loc[0] == "simulation":
             pruned.pop("simulation", None)
+        elif len(loc) == 1 and err["type"] == "extra_forbidden":
+            pruned.pop(str(loc[0]), None)  # an unknown top-level key: reported, the rest checked
         else:
             errors.raise_if_any()
     if isinstance(pruned.get("edges"), list):

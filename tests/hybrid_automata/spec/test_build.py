@@ -436,3 +436,28 @@ def test_plugin_sections_are_listed_as_allowed(tmp_path: Path, fake: dict) -> No
     (line,) = errors(tmp_path, PLUGGED + "robt: 1\n")
     assert line.startswith("6:1: robt: unknown key 'robt'; allowed keys: description, edges, ")
     assert ", robot, " in line
+
+
+def test_unknown_top_level_key_does_not_hide_other_errors(tmp_path: Path) -> None:
+    spec = tmp_path / "x.yaml"
+    spec.write_text(
+        textwrap.dedent(
+            """\
+            name: x
+            variables: [x]
+            locations:
+              a: {flow: {x: "1"}}
+            edges:
+              - {source: a, target: q9}
+            initial: {location: a, state: {x: 0}}
+            bogus: 1
+            """
+        )
+    )
+    with pytest.raises(SpecError) as info:
+        load_spec(spec)
+    assert info.value.errors == [
+        f"{spec}:6:25: edges[0].target: unknown location 'q9'; known: a",
+        f"{spec}:8:1: bogus: unknown key 'bogus'; allowed keys: description, edges, initial, inputs, "
+        "labels, locations, name, parameters, plugin, signals, simulation, variables, verify",
+    ]
