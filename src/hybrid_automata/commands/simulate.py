@@ -29,8 +29,9 @@ FAILED_CAUSES = frozenset({"blocked", "solver_failure", "non_finite"})
 
 def _plot_variables(args: argparse.Namespace, automaton: HybridAutomaton) -> list[str] | None:
     """``--plot-vars`` if given, else the automaton's ``metadata["plot_variables"]``, else all."""
-    if args.plot_vars:
-        names = [v.strip() for v in args.plot_vars.split(",") if v.strip()]
+    requested = getattr(args, "plot_vars", None)
+    if requested:
+        names = [v.strip() for v in requested.split(",") if v.strip()]
         unknown = [v for v in names if v not in automaton.variables]
         if unknown:
             raise InvalidOptionError(
