@@ -21,7 +21,7 @@ from pathlib import Path
 from sympy.core.cache import clear_cache
 
 from singularity_avoidance.cache import DeterminantCache
-from singularity_avoidance.chain import PlanarChain
+from singularity_avoidance.chain import PlanarChain, paper_2p4r
 from singularity_avoidance.states import classify
 
 __all__ = ["chain_2p4r", "chain_10_joints", "main"]
@@ -29,19 +29,7 @@ __all__ = ["chain_2p4r", "chain_10_joints", "main"]
 
 def chain_2p4r() -> PlanarChain:
     """The paper's 2P4R."""
-    return PlanarChain.from_dict(
-        {
-            "joints": [
-                {"name": "x", "type": "prismatic", "axis": [1, 0]},
-                {"name": "y", "type": "prismatic", "axis": [0, 1]},
-                {"name": "phi", "type": "revolute"},
-                {"name": "q1", "type": "revolute"},
-                {"name": "q2", "type": "revolute", "offset": 2.5},
-                {"name": "q3", "type": "revolute", "offset": 2.0},
-            ],
-            "initial": {"x": 1.0, "y": 1.0, "phi": 0.0, "q1": 0.3, "q2": 1.2, "q3": -0.5},
-        }
-    )
+    return paper_2p4r()
 
 
 def chain_10_joints() -> PlanarChain:

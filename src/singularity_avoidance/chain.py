@@ -32,6 +32,7 @@ Example (the paper's 2P4R)::
 
 from __future__ import annotations
 
+import copy
 import keyword
 import math
 from collections.abc import Mapping, Sequence
@@ -45,6 +46,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from hybrid_automata.errors import ModelError, known_list
 
 __all__ = [
+    "PAPER_2P4R",
     "EndEffectorSpec",
     "InvalidChainError",
     "Joint",
@@ -54,6 +56,7 @@ __all__ = [
     "RobotSection",
     "UnknownJointError",
     "chain_problems",
+    "paper_2p4r",
 ]
 
 JointType = Literal["prismatic", "revolute"]
@@ -358,3 +361,23 @@ class PlanarChain:
                 if symbol is not None:
                     out[symbol] = value
         return out
+
+
+#: The paper's 2P4R (dos Santos et al., CCA 2006, §V) as a ``robot:`` mapping: base x, y
+#: (prismatic, world axes) and phi; arm q1 on the base axis, a1 = 2.5 m, a2 = 2 m; x0 = y0 = 1 m.
+PAPER_2P4R: dict[str, object] = {
+    "joints": [
+        {"name": "x", "type": "prismatic", "axis": [1, 0]},
+        {"name": "y", "type": "prismatic", "axis": [0, 1]},
+        {"name": "phi", "type": "revolute"},
+        {"name": "q1", "type": "revolute"},
+        {"name": "q2", "type": "revolute", "offset": 2.5},
+        {"name": "q3", "type": "revolute", "offset": 2.0},
+    ],
+    "initial": {"x": 1.0, "y": 1.0, "phi": 0.0, "q1": 0.3, "q2": 1.2, "q3": -0.5},
+}
+
+
+def paper_2p4r() -> PlanarChain:
+    """The paper's 2P4R chain (see :data:`PAPER_2P4R`)."""
+    return PlanarChain.from_dict(copy.deepcopy(PAPER_2P4R))

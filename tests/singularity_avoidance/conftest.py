@@ -7,21 +7,11 @@ from pathlib import Path
 import pytest
 
 from singularity_avoidance.cache import DeterminantCache
-from singularity_avoidance.chain import PlanarChain
+from singularity_avoidance.chain import PAPER_2P4R, PlanarChain
 
 SPEC_2P4R = Path(__file__).resolve().parent / "data" / "robot_2p4r.yaml"
 
-ROBOT_2P4R = {
-    "joints": [
-        {"name": "x", "type": "prismatic", "axis": [1, 0]},
-        {"name": "y", "type": "prismatic", "axis": [0, 1]},
-        {"name": "phi", "type": "revolute"},
-        {"name": "q1", "type": "revolute"},
-        {"name": "q2", "type": "revolute", "offset": 2.5},
-        {"name": "q3", "type": "revolute", "offset": 2.0},
-    ],
-    "initial": {"x": 1.0, "y": 1.0, "phi": 0.0, "q1": 0.3, "q2": 1.2, "q3": -0.5},
-}
+ROBOT_2P4R = PAPER_2P4R
 
 
 @pytest.fixture(autouse=True)

@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from singularity_avoidance.chain import PlanarChain
+from singularity_avoidance.chain import PlanarChain, paper_2p4r
 from singularity_avoidance.kinematics import chain_geometry, end_effector_pose
 
 postures = st.lists(st.floats(-3.0, 3.0, allow_nan=False), min_size=6, max_size=6)
@@ -15,17 +15,7 @@ postures = st.lists(st.floats(-3.0, 3.0, allow_nan=False), min_size=6, max_size=
 @settings(max_examples=30, deadline=None)
 @given(postures)
 def test_2p4r_closed_form(q: list[float]) -> None:
-    chain = PlanarChain.from_dict({
-        "joints": [
-            {"name": "x", "type": "prismatic", "axis": [1, 0]},
-            {"name": "y", "type": "prismatic", "axis": [0, 1]},
-            {"name": "phi", "type": "revolute"},
-            {"name": "q1", "type": "revolute"},
-            {"name": "q2", "type": "revolute", "offset": 2.5},
-            {"name": "q3", "type": "revolute", "offset": 2.0},
-        ],
-        "initial": dict.fromkeys(["x", "y", "phi", "q1", "q2", "q3"], 0.0),
-    })
+    chain = paper_2p4r()
     x, y, phi, q1, q2, q3 = q
     geometry = chain_geometry(chain, q)
     p2 = [x + 2.5 * np.cos(phi + q1), y + 2.5 * np.sin(phi + q1)]
