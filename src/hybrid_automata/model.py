@@ -61,6 +61,7 @@ __all__ = [
     "Edge",
     "HybridAutomaton",
     "ImplicitAlgebraic",
+    "InitialSet",
     "Input",
     "Location",
     "Signal",
@@ -156,6 +157,8 @@ class Location:
     implicit: ImplicitAlgebraic | None = None
     max_step: float | None = None
     description: str = ""
+    #: An urgent location lets no time pass (SpaceEx ``flow false``): an edge must fire at once.
+    urgent: bool = False
 
     @property
     def algebraic_names(self) -> tuple[str, ...]:
@@ -185,6 +188,9 @@ class Edge:
     (unassigned variables keep their value), or is a :class:`CallableReset`.
     ``priority``: when several edges are enabled at once, the smallest priority fires;
     ties go to the edge declared first.
+    ``urgency``: ``"urgent"`` fires as soon as the guard holds; ``"forced"`` (a SpaceEx "may"
+    transition) fires only when the source invariant is about to be violated (or the source
+    location is urgent); ``None`` takes the simulation's default (``simulation.transitions``).
     """
 
     source: str
@@ -193,6 +199,7 @@ class Edge:
     guard: Condition = TRUE
     reset: Mapping[str, Expression] | CallableReset = field(default_factory=lambda: MappingProxyType({}))
     priority: int = 0
+    urgency: str | None = None
 
     def guard_text(self) -> str:
         return condition_text(self.guard)
@@ -201,6 +208,23 @@ class Edge:
         if isinstance(self.reset, CallableReset):
             return {"*": self.reset.description}
         return {k: v.text for k, v in self.reset.items()}
+
+
+#: Values of :attr:`Edge.urgency` (``None``: the simulation default).
+URGENCIES = ("urgent", "forced")
+
+
+@dataclass(frozen=True)
+class InitialSet:
+    """A set of initial conditions: a box ``{variable: (low, high)}`` (variables not in the box
+    keep their value of :attr:`HybridAutomaton.initial_state`) and the locations it may start
+    in (empty: every location whose invariant holds at the point)."""
+
+    box: Mapping[str, tuple[float, float]] = field(default_factory=lambda: MappingProxyType({}))
+    locations: tuple[str, ...] = ()
+
+    def center(self) -> dict[str, float]:
+        return {v: 0.5 * (lo + hi) for v, (lo, hi) in self.box.items()}
 
 
 def _freeze(mapping: Mapping[str, Any]) -> Mapping[str, Any]:
@@ -231,6 +255,7 @@ class HybridAutomaton:
     description: str = ""
     metadata: Mapping[str, Any] = field(default_factory=lambda: MappingProxyType({}))
     breakpoints: tuple[float, ...] | Callable[[float, FloatArray], Iterable[float]] = ()
+    initial_set: InitialSet | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "variables", tuple(self.variables))
@@ -450,6 +475,10 @@ def _validate(m: HybridAutomaton) -> None:
                 _check_names(expr, allowed, f"{where} reset {v!r}")
         if not isinstance(e.priority, int):
             raise ModelError(f"{where}: priority must be an integer, got {e.priority!r}")
+        if e.urgency is not None and e.urgency not in URGENCIES:
+            raise ModelError(f"{where}: urgency must be one of {', '.join(URGENCIES)}, got {e.urgency!r}")
+    if m.initial_set is not None:
+        _validate_initial_set(m.initial_set, m.variables, loc_names)
 
     if m.initial_location not in loc_names:
         raise UnknownLocationError(
@@ -472,6 +501,22 @@ def _validate(m: HybridAutomaton) -> None:
             ok = False
         if not ok:
             raise InvalidInitialStateError(f"initial value of {var!r} must be a finite number, got {x!r}")
+
+
+def _validate_initial_set(s: InitialSet, variables: tuple[str, ...], loc_names: set[str]) -> None:
+    for v, bounds in s.box.items():
+        if v not in variables:
+            raise UnknownVariableError(
+                f"initial set names unknown variable {v!r}; variables: {known_list(variables)}"
+            )
+        lo, hi = (float(b) for b in bounds)
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
+            raise InvalidInitialStateError(f"initial set of {v!r} must be finite with low <= high, got {bounds!r}")
+    for name in s.locations:
+        if name not in loc_names:
+            raise UnknownLocationError(
+                f"initial set names unknown location {name!r}; known locations: {known_list(loc_names)}"
+            )
 
 
 # -- convenience constructors (used by the spec loader and by Python users) ---------------

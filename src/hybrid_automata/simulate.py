@@ -43,7 +43,7 @@ import scipy.optimize
 
 from .errors import HybridAutomatonError, InvalidOptionError
 from .expressions import Atom, condition_atoms, evaluate_condition
-from .model import FloatArray, HybridAutomaton
+from .model import URGENCIES, Edge, FloatArray, HybridAutomaton
 from .runtime import CompiledAutomaton, CompiledLocation, Scope
 from .trajectory import Jump, Segment, Termination, Trajectory
 
@@ -79,6 +79,8 @@ class SimulationOptions:
     zeno_window: float = 1e-2
     event_tol: float = 1e-9
     dense_checks: int = 8
+    #: Default urgency of edges with ``urgency=None``: "urgent" or "forced" (see Edge).
+    transitions: str = "urgent"
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.t_end) and math.isfinite(self.t0)) or self.t_end < self.t0:
@@ -93,6 +95,10 @@ class SimulationOptions:
                 raise InvalidOptionError(f"{name} must be a positive number, got {v!r}")
         if self.max_step is not None and not self.max_step > 0:
             raise InvalidOptionError(f"max_step must be positive, got {self.max_step!r}")
+        if self.transitions not in URGENCIES:
+            raise InvalidOptionError(
+                f"transitions must be one of {', '.join(URGENCIES)}, got {self.transitions!r}"
+            )
         for name in ("max_jumps", "zeno_jumps", "dense_checks"):
             v = getattr(self, name)
             if not (isinstance(v, int) and v >= 1):
@@ -179,7 +185,10 @@ class _Runner:
     ) -> None:
         self.m = automaton
         self.opt = options
-        self.ca = CompiledAutomaton(automaton)
+        # Hook for networks: an automaton that composes its locations on the fly supplies its
+        # own compiled form (locations built on first access, see hybrid_automata.network).
+        compile_lazily = getattr(automaton, "compile_for_simulation", None)
+        self.ca: CompiledAutomaton = compile_lazily() if compile_lazily else CompiledAutomaton(automaton)
         self.progress = progress
         self.segments: list[Segment] = []
         self.jumps: list[Jump] = []
@@ -228,9 +237,23 @@ class _Runner:
         return dy
 
     # -- discrete phase -------------------------------------------------------------------
+    def _is_forced(self, edge: Edge) -> bool:
+        """Whether ``edge`` is a "may" transition fired only when time cannot pass."""
+        return (edge.urgency or self.opt.transitions) == "forced"
+
+    def _time_cannot_pass(self, loc: CompiledLocation, t: float, y: FloatArray) -> bool:
+        """An urgent location, or an invariant about to be violated: forced edges may fire."""
+        return loc.location.urgent or not self._invariant_ok(loc, t, y)
+
     def _enabled_edge(self, loc: CompiledLocation, t: float, y: FloatArray) -> int | None:
         truth = self._after_truth(loc, t, y)
+        forced_ok: bool | None = None
         for idx, edge in loc.edges:
+            if self._is_forced(edge):
+                if forced_ok is None:
+                    forced_ok = self._time_cannot_pass(loc, t, y)
+                if not forced_ok:
+                    continue
             if evaluate_condition(edge.guard, truth):
                 return idx
         return None
@@ -292,6 +315,8 @@ class _Runner:
         truth, slope, scope = view.truth_after, view.slope, view.scope
         seen: set[int] = set()
         for _, edge in loc.edges:
+            if self._is_forced(edge):
+                continue  # decided where the invariant fails, whose atoms are events below
             for atom in condition_atoms(edge.guard):
                 if id(atom) in seen:
                     continue
@@ -569,6 +594,13 @@ class _Runner:
                         termination = Termination("zeno", t, loc_name, zeno)
                         break
                     continue
+                if loc.location.urgent:
+                    termination = Termination(
+                        "blocked", t, loc_name,
+                        f"location {loc_name!r} is urgent (no time may pass) and no outgoing edge is "
+                        f"enabled at t={t:.12g}",
+                    )
+                    break
                 if not self._invariant_ok(loc, t, y) and not self._euler_reenters(loc, t, y):
                     failing = [a.text for a in loc.invariant_atoms if not self._after_truth(loc, t, y)(a)]
                     termination = Termination(
