@@ -30,7 +30,16 @@ from ..errors import (
     known_list,
 )
 from ..expressions import RESERVED, Condition, Expression, parse_condition, parse_expression
-from ..model import Edge, FloatArray, HybridAutomaton, ImplicitAlgebraic, Input, Location, Signal
+from ..model import (
+    Edge,
+    FloatArray,
+    HybridAutomaton,
+    ImplicitAlgebraic,
+    InitialSet,
+    Input,
+    Location,
+    Signal,
+)
 from ..plugins import PluginContext, SpecPlugin, load_plugin
 from ..simulate import SimulationOptions
 from .overrides import apply_overrides
@@ -276,7 +285,8 @@ class _Builder:
             invariant = self.condition(spec.invariant, known, (*lpath, "invariant"))
             if invariant is not None:
                 locations.append(
-                    Location(lname, flow, invariant, algebraic, implicit, spec.max_step, spec.description)
+                    Location(lname, flow, invariant, algebraic, implicit, spec.max_step, spec.description,
+                             urgent=spec.urgent)
                 )
         loc_names = [*(d.locations or {}), *sorted(self.broken)]
 
@@ -303,17 +313,20 @@ class _Builder:
                 if expr is not None:
                     reset[v] = expr
             if guard is not None:
-                edges.append(Edge(e.source, e.target, e.label, guard, reset, e.priority))
+                edges.append(Edge(e.source, e.target, e.label, guard, reset, e.priority, e.urgency))
 
         initial_location = ""
         state: dict[str, float] = {}
+        initial_set: InitialSet | None = None
         if d.initial is not None:
-            initial_location = d.initial.location
-            if initial_location not in loc_names:
+            initial_set, state = initial_set_of(d.initial, variables, loc_names, self.err)
+            initial_location = d.initial.location if isinstance(d.initial.location, str) else ""
+            if isinstance(d.initial.location, dict):
+                self.err.add(("initial", "location"), "a location per instance needs a network spec")
+            elif initial_location and initial_location not in loc_names:
                 self.err.add(("initial", "location"),
                              f"unknown location {initial_location!r}; known: {known_list(loc_names)}")
-            state = dict(d.initial.state)
-            for v, x in state.items():
+            for v, x in d.initial.state.items():
                 if v not in variables:
                     self.err.add(("initial", "state", v),
                                  f"unknown variable {v!r}; variables: {known_list(variables)}", key=True)
@@ -328,22 +341,53 @@ class _Builder:
             return None
         signals = _signals(signal_exprs, params, variables, {w.name: w for w in inputs})
         try:
-            return HybridAutomaton(
+            automaton = HybridAutomaton(
                 name=d.name,
                 variables=tuple(variables),
                 locations=tuple(locations),
                 edges=tuple(edges),
-                initial_location=initial_location,
+                initial_location=initial_location or locations[0].name,
                 initial_state=state,
                 labels=tuple(d.labels),
                 inputs=tuple(inputs),
                 parameters=params,
                 signals=signals,
                 description=d.description,
+                initial_set=initial_set,
             )
+            if not initial_location:
+                from ..initial_sets import choose_location
+
+                candidates = initial_set.locations if initial_set is not None else ()
+                automaton = automaton.with_changes(
+                    initial_location=choose_location(automaton, state, candidates, t0=0.0)
+                )
+            return automaton
         except ModelError as exc:  # defects the checks above do not cover
-            self.err.add((), str(exc))
+            self.err.add(("initial",) if "initial" in str(exc) else (), str(exc))
             return None
+
+
+def initial_set_of(
+    initial: Any, variables: list[str], loc_names: list[str], errors: _Collector
+) -> tuple[InitialSet | None, dict[str, float]]:
+    """The initial set of ``initial`` (``None`` without box and locations) and the initial
+    point: ``state``, completed with the centre of the box."""
+    for v, (lo, hi) in initial.box.items():
+        if v not in variables:
+            errors.add(("initial", "box", v), f"unknown variable {v!r}; variables: {known_list(variables)}",
+                       key=True)
+        elif not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
+            errors.add(("initial", "box", v), f"box of {v!r} needs finite bounds with low <= high")
+    for i, name in enumerate(initial.locations):
+        if name not in loc_names:
+            errors.add(("initial", "locations", i), f"unknown location {name!r}; known: {known_list(loc_names)}")
+    state = {v: 0.5 * (lo + hi) for v, (lo, hi) in initial.box.items()}
+    state.update(initial.state)
+    if not initial.box and not initial.locations:
+        return None, state
+    box = {v: (float(lo), float(hi)) for v, (lo, hi) in initial.box.items() if v in variables}
+    return InitialSet(box, tuple(n for n in initial.locations if n in loc_names)), state
 
 
 def _time_function(fn: Callable[..., Any], n_args: int) -> Callable[[float], float]:
@@ -406,6 +450,7 @@ def build_options(sim: SimulationSpec, t_end: float | None = None) -> Simulation
         zeno_window=sim.zeno.window,
         event_tol=sim.event_tol,
         euler_dt=sim.euler_dt,
+        transitions=sim.transitions,
     )
 
 

@@ -14,8 +14,10 @@ import typing
 from pathlib import Path as FilePath
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, StrictInt, StrictStr, WithJsonSchema
-from pydantic_core import PydanticCustomError
+from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, StrictStr
+
+from .network_schema import ComponentSpec, InstanceSpec
+from .primitives import ConditionText, ExprText, Name, Number, PositiveNumber
 
 __all__ = [
     "SCHEMA_FILE",
@@ -35,43 +37,6 @@ __all__ = [
 #: The JSON Schema shipped with the package.
 SCHEMA_FILE = FilePath(__file__).with_name("spec.schema.json")
 
-def _expression_value(value: Any) -> Any:
-    if isinstance(value, bool) or not isinstance(value, str | int | float):
-        raise PydanticCustomError(
-            "expression_type", "expected an expression (text) or a number, got {got}", {"got": repr(value)}
-        )
-    return value
-
-
-def _condition_value(value: Any) -> Any:
-    if not isinstance(value, str | bool):
-        raise PydanticCustomError(
-            "condition_type", "expected a condition (text) or true/false, got {got}", {"got": repr(value)}
-        )
-    return value
-
-
-#: An expression: text in the safe expression language, or a plain number.
-ExprText = Annotated[
-    Any,
-    BeforeValidator(_expression_value),
-    WithJsonSchema(
-        {"anyOf": [{"type": "string"}, {"type": "number"}],
-         "description": "expression of the safe expression language, or a number"}
-    ),
-]
-#: A condition: a boolean expression, or ``true`` / ``false``.
-ConditionText = Annotated[
-    Any,
-    BeforeValidator(_condition_value),
-    WithJsonSchema(
-        {"anyOf": [{"type": "string"}, {"type": "boolean"}],
-         "description": "condition: comparisons combined with and/or/not, or true/false"}
-    ),
-]
-Number = Annotated[float, Field(strict=True)]
-PositiveNumber = Annotated[float, Field(strict=True, gt=0)]
-Name = Annotated[str, Field(strict=True, min_length=1)]
 
 METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA", "Euler")
 
@@ -102,6 +67,7 @@ class LocationSpec(_Strict):
     )
     max_step: PositiveNumber | None = Field(default=None, description="largest solver step in this location")
     description: StrictStr = ""
+    urgent: StrictBool = Field(default=False, description="no time may pass in this location")
 
 
 class EdgeSpec(_Strict):
@@ -115,13 +81,23 @@ class EdgeSpec(_Strict):
         default_factory=dict, description="variable -> new value from the state before the jump"
     )
     priority: StrictInt = Field(default=0, description="smallest fires first when several edges are enabled")
+    urgency: Literal["urgent", "forced"] | None = Field(
+        default=None, description="urgent: fire once enabled; forced: only when the invariant ends"
+    )
 
 
 class InitialSpec(_Strict):
-    """The initial condition: a location and a value for every variable."""
+    """The initial condition: a location and a value for every variable, and optionally an
+    initial set (``box`` of ``[low, high]`` per variable, ``locations``) sampled by
+    ``hybrid simulate --sample`` and varied by ``hybrid verify``. Without ``location`` the run
+    starts in the first location (of ``locations``, else of all) whose invariant holds at the
+    point; a variable missing from ``state`` starts at the centre of its box. For a network,
+    ``location`` may map instance -> location."""
 
-    location: Name
+    location: Name | dict[Name, Name] | None = None
     state: dict[Name, Number] = Field(default_factory=dict)
+    box: dict[Name, tuple[Number, Number]] = Field(default_factory=dict)
+    locations: list[Name] = Field(default_factory=list)
 
 
 class ZenoSpec(_Strict):
@@ -145,6 +121,9 @@ class SimulationSpec(_Strict):
     zeno: ZenoSpec = Field(default_factory=lambda: ZenoSpec())
     event_tol: PositiveNumber = 1e-9
     euler_dt: PositiveNumber = 2e-3
+    transitions: Literal["urgent", "forced"] = Field(
+        default="urgent", description="default urgency of edges without 'urgency'"
+    )
 
 
 class SpecDocument(_Strict):
@@ -175,6 +154,8 @@ class SpecDocument(_Strict):
     locations: dict[Name, LocationSpec] | None = None
     edges: list[EdgeSpec] = Field(default_factory=list)
     initial: InitialSpec | None = None
+    components: dict[Name, ComponentSpec] | None = Field(default=None, description="network templates")
+    network: dict[Name, InstanceSpec] | None = Field(default=None, description="instances of components")
     simulation: SimulationSpec = Field(default_factory=lambda: SimulationSpec())
     verify: Any = Field(default=None, description="verification section (checked by hybrid verify)")
 
@@ -223,7 +204,7 @@ def spec_json_schema() -> dict[str, Any]:
     schema.pop("additionalProperties", None)
     schema["if"] = {"not": {"required": ["plugin"]}}
     schema["then"] = {
-        "required": ["variables", "locations", "initial"],
+        "required": ["variables", "initial"],
         "propertyNames": {"enum": sorted(SpecDocument.model_fields)},
     }
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"

@@ -138,15 +138,15 @@ def test_unknown_key_lists_the_allowed_keys(tmp_path: Path) -> None:
     text = BALL.replace("    invariant: x >= 0\n", "    invariant: x >= 0\n    flw: 1\n")
     assert errors(tmp_path, text) == [
         "9:5: locations.fall.flw: unknown key 'flw'; allowed keys: algebraic, description, flow, "
-        "implicit, invariant, max_step"
+        "implicit, invariant, max_step, urgent"
     ]
 
 
 def test_unknown_top_level_key(tmp_path: Path) -> None:
     (line,) = errors(tmp_path, BALL + "robot: {}\n")
     assert line == (
-        "13:1: robot: unknown key 'robot'; allowed keys: description, edges, initial, inputs, labels, "
-        "locations, name, parameters, plugin, signals, simulation, variables, verify"
+        "13:1: robot: unknown key 'robot'; allowed keys: components, description, edges, initial, inputs, "
+        "labels, locations, name, network, parameters, plugin, signals, simulation, variables, verify"
     )
 
 
@@ -154,9 +154,9 @@ def test_unknown_edge_key_and_simulation_key(tmp_path: Path) -> None:
     text = BALL.replace("reset: {v: -e*v}", "rest: {v: -e*v}").replace("atol: 1.0e-12", "atl: 1")
     assert errors(tmp_path, text) == [
         "10:76: edges[0].rest: unknown key 'rest'; allowed keys: guard, label, priority, reset, source, "
-        "target",
+        "target, urgency",
         "12:40: simulation.atl: unknown key 'atl'; allowed keys: atol, euler_dt, event_tol, max_jumps, "
-        "max_step, method, rtol, t_end, zeno",
+        "max_step, method, rtol, t_end, transitions, zeno",
     ]
 
 
@@ -434,7 +434,7 @@ def test_unknown_plugin(tmp_path: Path, fake: dict) -> None:
 
 def test_plugin_sections_are_listed_as_allowed(tmp_path: Path, fake: dict) -> None:
     (line,) = errors(tmp_path, PLUGGED + "robt: 1\n")
-    assert line.startswith("6:1: robt: unknown key 'robt'; allowed keys: description, edges, ")
+    assert line.startswith("6:1: robt: unknown key 'robt'; allowed keys: components, description, edges, ")
     assert ", robot, " in line
 
 
@@ -458,6 +458,6 @@ def test_unknown_top_level_key_does_not_hide_other_errors(tmp_path: Path) -> Non
         load_spec(spec)
     assert info.value.errors == [
         f"{spec}:6:25: edges[0].target: unknown location 'q9'; known: a",
-        f"{spec}:8:1: bogus: unknown key 'bogus'; allowed keys: description, edges, initial, inputs, "
-        "labels, locations, name, parameters, plugin, signals, simulation, variables, verify",
+        f"{spec}:8:1: bogus: unknown key 'bogus'; allowed keys: components, description, edges, initial, "
+        "inputs, labels, locations, name, network, parameters, plugin, signals, simulation, variables, verify",
     ]

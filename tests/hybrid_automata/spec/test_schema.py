@@ -25,11 +25,12 @@ def test_schema_is_valid_json_schema_with_every_key() -> None:
     for key in ("name", "description", "parameters", "variables", "inputs", "labels", "locations",
                 "edges", "initial", "simulation", "plugin", "verify", "signals"):
         assert key in schema["properties"], key
-    assert schema["then"]["required"] == ["variables", "locations", "initial"]
+    assert schema["then"]["required"] == ["variables", "initial"]
     assert set(schema["$defs"]["SimulationSpec"]["properties"]) == {
-        "t_end", "method", "rtol", "atol", "max_step", "max_jumps", "zeno", "event_tol", "euler_dt"}
+        "t_end", "method", "rtol", "atol", "max_step", "max_jumps", "zeno", "event_tol", "euler_dt",
+        "transitions"}
     assert set(schema["$defs"]["EdgeSpec"]["properties"]) == {
-        "source", "target", "label", "guard", "reset", "priority"}
+        "source", "target", "label", "guard", "reset", "priority", "urgency"}
 
 
 @pytest.mark.parametrize("name", SHIPPED)

@@ -1,0 +1,79 @@
+"""Initial sets: choosing the initial location of a point, sampling points, verify ranges.
+
+An :class:`~hybrid_automata.model.InitialSet` is a box over some variables and a set of
+candidate locations. A point of the box starts in the first candidate location (declaration
+order; every location when the set names none) whose invariant holds there, boundary widened
+by ``tol`` (SpaceEx reads invariants as closed sets).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from .errors import InvalidInitialStateError
+from .model import HybridAutomaton
+from .runtime import CompiledAutomaton
+
+__all__ = ["choose_location", "initial_vary_ranges", "sample_initial"]
+
+
+def choose_location(
+    automaton: Any,
+    state: Mapping[str, float],
+    candidates: Sequence[str] = (),
+    *,
+    t0: float = 0.0,
+    tol: float = 1e-9,
+    compiled: CompiledAutomaton | None = None,
+) -> str:
+    """The first of ``candidates`` (default: every location) whose invariant holds at ``state``.
+
+    ``automaton`` is a :class:`HybridAutomaton` or a network product (whose candidates must be
+    given). Raises :class:`InvalidInitialStateError` when none does.
+    """
+    names = list(candidates) or [loc.name for loc in automaton.locations]
+    ca = compiled or (
+        automaton.compile_for_simulation()
+        if hasattr(automaton, "compile_for_simulation")
+        else CompiledAutomaton(automaton)
+    )
+    y = automaton.state_vector(state)
+    for name in names:
+        loc = ca.locations[name].location
+        if ca.holds(name, loc.invariant, t0, y, tol=tol):
+            return name
+    point = ", ".join(f"{k} = {v:.9g}" for k, v in state.items())
+    raise InvalidInitialStateError(
+        f"no initial location: the invariant of none of {', '.join(names)} holds at {point}"
+    )
+
+
+def sample_initial(automaton: HybridAutomaton, n: int, seed: int) -> list[tuple[str, dict[str, float]]]:
+    """``n`` points drawn uniformly from the automaton's initial box (seeded numpy generator),
+    each with its initial location (see :func:`choose_location`)."""
+    iset = automaton.initial_set
+    if iset is None or not iset.box:
+        raise InvalidInitialStateError(
+            f"automaton {automaton.name!r} has no initial box to sample (add initial.box to the spec)"
+        )
+    rng = np.random.default_rng(seed)
+    ca = CompiledAutomaton(automaton)
+    out: list[tuple[str, dict[str, float]]] = []
+    for _ in range(n):
+        state = dict(automaton.initial_state)
+        for v, (lo, hi) in iset.box.items():
+            state[v] = float(rng.uniform(lo, hi)) if hi > lo else float(lo)
+        out.append((choose_location(automaton, state, iset.locations, compiled=ca), state))
+    return out
+
+
+def initial_vary_ranges(automaton: HybridAutomaton) -> dict[str, list[float]]:
+    """The initial box as ``verify.vary.initial`` ranges (``{variable: [low, high]}``); fixed
+    variables (low == high) are left out."""
+    iset = automaton.initial_set
+    if iset is None:
+        return {}
+    return {v: [float(lo), float(hi)] for v, (lo, hi) in iset.box.items() if hi > lo}
