@@ -8,7 +8,8 @@ by ``tol`` (SpaceEx reads invariants as closed sets).
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+import itertools
+from collections.abc import Iterable, Iterator, Mapping
 from typing import Any
 
 import numpy as np
@@ -23,7 +24,7 @@ __all__ = ["choose_location", "initial_vary_ranges", "sample_initial"]
 def choose_location(
     automaton: Any,
     state: Mapping[str, float],
-    candidates: Sequence[str] = (),
+    candidates: Iterable[str] = (),
     *,
     t0: float = 0.0,
     tol: float = 1e-9,
@@ -35,20 +36,40 @@ def choose_location(
     given). Raises :class:`InvalidInitialStateError` when none does.
     """
     names = list(candidates) or [loc.name for loc in automaton.locations]
+    return _first_holding(automaton, state, names, t0, tol, compiled)
+
+
+def _first_holding(
+    automaton: Any, state: Mapping[str, float], names: Iterable[str], t0: float, tol: float,
+    compiled: CompiledAutomaton | None,
+) -> str:
     ca = compiled or (
         automaton.compile_for_simulation()
         if hasattr(automaton, "compile_for_simulation")
         else CompiledAutomaton(automaton)
     )
     y = automaton.state_vector(state)
+    tried = []
     for name in names:
+        tried.append(name)
         loc = ca.locations[name].location
         if ca.holds(name, loc.invariant, t0, y, tol=tol):
             return name
     point = ", ".join(f"{k} = {v:.9g}" for k, v in state.items())
     raise InvalidInitialStateError(
-        f"no initial location: the invariant of none of {', '.join(names)} holds at {point}"
+        f"no initial location: the invariant of none of {', '.join(tried[:20])} holds at {point}"
     )
+
+
+def network_locations(network: Any) -> Iterator[str]:
+    """Every product location name of ``network`` (lazily, in component order)."""
+    for key in itertools.product(*(tuple(c.locations) for c in network.components)):
+        yield network.name_of(key)
+
+
+def choose_network_location(product: Any, state: Mapping[str, float], t0: float = 0.0) -> str:
+    """The first product location of ``product.network`` whose invariant holds at ``state``."""
+    return _first_holding(product, state, network_locations(product.network), t0, 1e-9, None)
 
 
 def sample_initial(automaton: HybridAutomaton, n: int, seed: int) -> list[tuple[str, dict[str, float]]]:

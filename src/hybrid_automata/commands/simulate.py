@@ -78,6 +78,9 @@ def register(subparsers: Any) -> None:
         metavar="A,B,...",
         help="variables to draw with --plot (default: the automaton's metadata 'plot_variables', else all)",
     )
+    parser.add_argument("--sample", type=int, metavar="N",
+                        help="simulate N points drawn from the initial set (initial.box); see docs/spaceex.md")
+    parser.add_argument("--seed", type=int, default=0, metavar="S", help="seed of --sample (default 0)")
     parser.set_defaults(handler=run)
 
 
@@ -148,9 +151,13 @@ def run(args: argparse.Namespace) -> int:
             options = options.with_changes(method=args.method)
         except InvalidOptionError as exc:  # pragma: no cover - argparse checks the choices
             raise SpecError([f"hybrid simulate: --method: {exc}"]) from None
+    from .sampling import automaton_for_run, run_samples
+
+    if getattr(args, "sample", None) is not None:
+        return run_samples(args, spec, options, FAILED_CAUSES)
     progress, close = _progress(options.t0, options.t_end)
     try:
-        traj = simulate(spec.automaton, options, progress=progress)
+        traj = simulate(automaton_for_run(spec), options, progress=progress)
     finally:
         close()
     out: TextIO = sys.stderr if args.json == "-" else sys.stdout

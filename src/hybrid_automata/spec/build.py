@@ -40,6 +40,7 @@ from ..model import (
     Location,
     Signal,
 )
+from ..network import Network, flatten
 from ..plugins import PluginContext, SpecPlugin, load_plugin
 from ..simulate import SimulationOptions
 from .overrides import apply_overrides
@@ -65,6 +66,9 @@ class LoadedSpec:
     plugin: SpecPlugin | None
     source: SourceMap
     overridden: dict[Path, str] = field(default_factory=dict)
+    #: For a network spec (``components:``/``network:``): the network; ``automaton`` is then
+    #: its flattened reachable product, and ``hybrid simulate`` composes it on the fly.
+    network: Network | None = None
 
     def locate(self, path: Path) -> tuple[int, int]:
         """1-based ``(line, column)`` of the element at ``path`` (or its nearest ancestor)."""
@@ -595,6 +599,17 @@ def load_spec(
         for p, message in context.issues:
             errors.add(tuple(p), message)
         errors.raise_if_any()
+    network: Network | None = None
+    if automaton is None and (doc.components is not None or doc.network is not None):
+        from .build_network import build_network
+
+        network = build_network(doc, errors)
+        errors.raise_if_any()
+        assert network is not None
+        try:
+            automaton = flatten(network)
+        except HybridAutomatonError as exc:
+            errors.add(("network",), str(exc))
     if automaton is None:
         automaton = build_automaton(doc, errors, broken)
     errors.raise_if_any()
@@ -619,6 +634,7 @@ def load_spec(
         plugin=plugin,
         source=source,
         overridden=overridden,
+        network=network,
     )
 
 
