@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from ..errors import ModelError, known_list
-from ..expressions import parse_condition, parse_expression
+from ..expressions import Condition, parse_condition, parse_expression
 from ..model import Edge, InitialSet, Location
 from .templates import ComponentEdge, InstantiatedComponent
 
@@ -36,6 +36,12 @@ ProductKey = tuple[str, ...]
 
 #: Separator of component location names in a product location's name.
 SEPARATOR = "__"
+
+
+def _condition(text: str, where: str) -> Condition:
+    """Parse condition text; ``true``/``false`` are the constant conditions."""
+    low = text.strip().lower()
+    return parse_condition(True if low == "true" else False if low == "false" else text, None, where)
 
 
 def _conj(texts: Sequence[str]) -> str:
@@ -166,17 +172,20 @@ class Network:
             return loc
         name = self.name_of(key)
         flows: dict[str, str] = {}
+        algebraic: dict[str, str] = {}
         invariants: list[str] = []
         urgent = False
         for c, lname in zip(self.components, key, strict=True):
             cl = c.locations[lname]
             flows.update(cl.flow)
+            algebraic.update(cl.algebraic)
             invariants.append(cl.invariant)
             urgent = urgent or cl.urgent
         where = f"location {name!r}"
         flow = {v: parse_expression(flows.get(v, "0"), None, f"{where} flow {v!r}") for v in self.variables}
-        loc = Location(name, MappingProxyType(flow), parse_condition(_conj(invariants), None,
-                                                                      f"{where} invariant"), urgent=urgent)
+        alg = {z: parse_expression(e, None, f"{where} algebraic {z!r}") for z, e in algebraic.items()}
+        loc = Location(name, MappingProxyType(flow), _condition(_conj(invariants), f"{where} invariant"),
+                       MappingProxyType(alg), urgent=urgent)
         self._locations[key] = loc
         return loc
 
@@ -227,7 +236,7 @@ class Network:
             source=source_name,
             target=target_name,
             label=parts[0][1].label,
-            guard=parse_condition(_conj([e.guard for _, e in parts]), None, f"{where} guard"),
+            guard=_condition(_conj([e.guard for _, e in parts]), f"{where} guard"),
             reset=MappingProxyType({v: parse_expression(x, None, f"{where} reset {v!r}") for v, x in reset.items()}),
             priority=min(e.priority for _, e in parts),
             urgency=urgency,

@@ -38,6 +38,9 @@ class ComponentLocation:
     flow: Mapping[str, str]
     invariant: str = "true"
     urgent: bool = False
+    #: Explicit algebraic variables (local to the instance: renamed ``<instance>_<name>``
+    #: unless bound), e.g. location indicators.
+    algebraic: Mapping[str, str] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -144,6 +147,7 @@ def rename_text(text: str, mapping: Mapping[str, str], where: str = "") -> str:
 def _renaming(inst: Instance) -> tuple[dict[str, str], dict[str, float]]:
     comp = inst.component
     own = set(comp.variables) | set(comp.labels) | set(comp.parameters)
+    own |= {z for loc in comp.locations for z in loc.algebraic}
     unknown = sorted(set(inst.bind) - own)
     if unknown:
         raise ModelError(
@@ -157,7 +161,8 @@ def _renaming(inst: Instance) -> tuple[dict[str, str], dict[str, float]]:
             f"{comp.name!r}; parameters: {known_list(comp.parameters)}"
         )
     mapping: dict[str, str] = {}
-    for name in (*comp.variables, *comp.labels):
+    algebraic = [z for loc in comp.locations for z in loc.algebraic]
+    for name in (*comp.variables, *comp.labels, *algebraic):
         mapping[name] = inst.bind.get(name, f"{inst.name}_{name}")
     params: dict[str, float] = {}
     for p, default in comp.parameters.items():
@@ -202,6 +207,7 @@ def instantiate(inst: Instance) -> InstantiatedComponent:
             {mapping[v]: ren(e, f"location {loc.name!r} flow {v!r}") for v, e in loc.flow.items()},
             ren(loc.invariant, f"location {loc.name!r} invariant"),
             loc.urgent,
+            {mapping[z]: ren(e, f"location {loc.name!r} algebraic {z!r}") for z, e in loc.algebraic.items()},
         )
     edges = tuple(
         ComponentEdge(

@@ -47,12 +47,9 @@ def _component(name: str, spec: Any, errors: Any) -> Component | None:
         except HybridAutomatonError as exc:
             errors.add((*base, "locations", lname, "invariant"), str(exc))
             ok = False
-        if loc.algebraic:
-            errors.add((*base, "locations", lname, "algebraic"),
-                       "algebraic variables in components are not supported yet; use a flat spec")
-            ok = False
         locations.append(ComponentLocation(lname, {v: _text(e) for v, e in loc.flow.items()},
-                                           _text(loc.invariant), loc.urgent))
+                                           _text(loc.invariant), loc.urgent,
+                                           {z: _text(e) for z, e in loc.algebraic.items()}))
     edges = []
     for i, e in enumerate(spec.edges):
         path = (*base, "edges", i)
