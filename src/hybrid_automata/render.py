@@ -196,6 +196,7 @@ def _node_lines(name: str, data: Mapping[str, Any]) -> list[str]:
 
 
 def _node_attributes(name: str, data: Mapping[str, Any], detail: str) -> dict[str, str]:
+    name = str(data.get("display") or name)  # networks: node ids are instance.location
     if detail != "full":
         return {"label": _quote(name), "shape": "ellipse"}
     rows = [f"<TR><TD><B>{_html(name)}</B></TD></TR>"]
@@ -266,8 +267,19 @@ def to_pydot(source: Source, detail: str = "labels") -> pydot.Dot:
     start = _quote(_initial_node_id(graph))
     if initial:
         dot.add_node(pydot.Node(start, label=_quote(""), shape="point", width="0.08"))
+    clusters: dict[str, Any] = {}  # networks: one cluster per instance (node attribute "cluster")
     for name, data in graph.nodes(data=True):
-        dot.add_node(pydot.Node(_quote(str(name)), **_node_attributes(str(name), data, detail)))
+        node = pydot.Node(_quote(str(name)), **_node_attributes(str(name), data, detail))
+        if data.get("cluster") is None:
+            dot.add_node(node)
+            continue
+        cluster = clusters.get(data["cluster"])
+        if cluster is None:
+            cluster = pydot.Cluster(str(len(clusters)),  # pydot names it cluster_<n>
+                                    label=_quote(str(data.get("cluster_label") or data["cluster"])))
+            clusters[data["cluster"]] = cluster
+            dot.add_subgraph(cluster)
+        cluster.add_node(node)
     for name in initial:
         dot.add_edge(pydot.Edge(start, _quote(str(name))))
     for u, v, _key, data in _edges(graph):

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import Any
 from pathlib import Path
 
 from ..render import DETAILS, FORMATS, GraphvizError, format_for_path, render, write_diagram
@@ -80,9 +81,14 @@ def run(args: argparse.Namespace) -> int:
 
     fmt = format_for_path(args.output, args.format)
     spec = load_spec(args.spec, overrides=dict(args.overrides))
+    source: Any = spec.automaton
+    if spec.network is not None:  # a network spec: one cluster per instance
+        from ..network.diagram import network_graph
+
+        source = network_graph(spec.network)
     try:
         if args.output == "-":
-            data = render(spec.automaton, fmt, args.detail)
+            data = render(source, fmt, args.detail)
             if fmt == "dot":
                 sys.stdout.write(data.decode("utf-8"))
                 sys.stdout.flush()
@@ -90,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
                 sys.stdout.buffer.write(data)
                 sys.stdout.buffer.flush()
         else:
-            write_diagram(spec.automaton, args.output, fmt, args.detail)
+            write_diagram(source, args.output, fmt, args.detail)
     except GraphvizError as exc:
         print(f"hybrid diagram: error: {exc}", file=sys.stderr)
         return 1
