@@ -18,7 +18,7 @@ from .errors import InvalidInitialStateError
 from .model import HybridAutomaton
 from .runtime import CompiledAutomaton
 
-__all__ = ["choose_location", "initial_vary_ranges", "sample_initial"]
+__all__ = ["choose_location", "initial_vary_ranges", "sample_initial", "verify_data_with_initial_box"]
 
 
 def choose_location(
@@ -98,3 +98,17 @@ def initial_vary_ranges(automaton: HybridAutomaton) -> dict[str, list[float]]:
     if iset is None:
         return {}
     return {v: [float(lo), float(hi)] for v, (lo, hi) in iset.box.items() if hi > lo}
+
+
+def verify_data_with_initial_box(data: Any, automaton: HybridAutomaton) -> Any:
+    """The ``verify`` section with ``vary.initial`` set to the initial box when it varies no
+    initial value itself (``hybrid verify`` then draws initial states from the initial set)."""
+    ranges = initial_vary_ranges(automaton)
+    if not ranges or not isinstance(data, dict):
+        return data
+    vary = data.get("vary")
+    if vary is None:
+        vary = {}
+    if not isinstance(vary, dict) or vary.get("initial"):
+        return data
+    return {**data, "vary": {**vary, "initial": ranges}}

@@ -89,6 +89,9 @@ def load_plan(
     if data is None:
         raise SpecError([f"{spec_path}:1:1: verify: the spec has no verify section "
                          "(see docs/verification.md)"])
+    from ..initial_sets import verify_data_with_initial_box
+
+    data = verify_data_with_initial_box(data, spec.automaton)  # vary over initial.box by default
     section = parse_verify_section(data, spec.error,
                                    key_error=lambda p, m: spec.source.error(p, m, key=True))
     m = spec.automaton
