@@ -40,7 +40,11 @@ def choose_location(
 
 
 def _first_holding(
-    automaton: Any, state: Mapping[str, float], names: Iterable[str], t0: float, tol: float,
+    automaton: Any,
+    state: Mapping[str, float],
+    names: Iterable[str],
+    t0: float,
+    tol: float,
     compiled: CompiledAutomaton | None,
 ) -> str:
     ca = compiled or (

@@ -511,7 +511,9 @@ def _validate_initial_set(s: InitialSet, variables: tuple[str, ...], loc_names: 
             )
         lo, hi = (float(b) for b in bounds)
         if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
-            raise InvalidInitialStateError(f"initial set of {v!r} must be finite with low <= high, got {bounds!r}")
+            raise InvalidInitialStateError(
+                f"initial set of {v!r} must be finite with low <= high, got {bounds!r}"
+            )
     for name in s.locations:
         if name not in loc_names:
             raise UnknownLocationError(

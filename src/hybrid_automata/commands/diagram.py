@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import argparse
 import sys
-from typing import Any
 from pathlib import Path
+from typing import Any
 
 from ..render import DETAILS, FORMATS, GraphvizError, format_for_path, render, write_diagram
 

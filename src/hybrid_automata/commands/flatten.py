@@ -20,7 +20,8 @@ __all__ = ["register", "run"]
 
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
-        "flatten", help="write a network spec as one flat automaton",
+        "flatten",
+        help="write a network spec as one flat automaton",
         description="Compose a network spec (components/network) into one automaton and write it as a spec.",
         epilog="example:\n  hybrid flatten net.yaml -o flat.yaml",
         formatter_class=argparse.RawDescriptionHelpFormatter,

@@ -19,11 +19,15 @@ __all__ = ["register_export", "register_import"]
 
 
 def register_import(subparsers: Any) -> None:
-    parser = subparsers.add_parser("import", help="import a model from another format (spaceex)",
-                                   description="Import a model written in another tool's format.")
+    parser = subparsers.add_parser(
+        "import",
+        help="import a model from another format (spaceex)",
+        description="Import a model written in another tool's format.",
+    )
     formats = parser.add_subparsers(title="formats", metavar="FORMAT")
     sx = formats.add_parser(
-        "spaceex", help="SpaceEx .xml (+ .cfg) -> spec",
+        "spaceex",
+        help="SpaceEx .xml (+ .cfg) -> spec",
         description="Translate a SpaceEx model (and its configuration) into a spec (docs/spaceex.md).",
         epilog="example:\n  hybrid import spaceex bball.xml --cfg bball.cfg -o bball.yaml",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -31,7 +35,9 @@ def register_import(subparsers: Any) -> None:
     sx.add_argument("model", metavar="MODEL.xml")
     sx.add_argument("--cfg", metavar="MODEL.cfg", help="SpaceEx configuration (initially, forbidden, ...)")
     sx.add_argument("--system", metavar="ID", help="component to import (default: the cfg's system)")
-    sx.add_argument("-o", "--output", required=True, metavar="SPEC.yaml", help="spec file to write (- for stdout)")
+    sx.add_argument(
+        "-o", "--output", required=True, metavar="SPEC.yaml", help="spec file to write (- for stdout)"
+    )
     sx.set_defaults(handler=run_import)
     parser.set_defaults(handler=lambda args: _missing_format(parser))
 
@@ -88,13 +94,17 @@ def _check_loads(text: str, name: str) -> None:
 
 
 def register_export(subparsers: Any) -> None:
-    parser = subparsers.add_parser("export", help="export a spec to another format (spaceex)",
-                                   description="Export a spec to another tool's format.")
+    parser = subparsers.add_parser(
+        "export",
+        help="export a spec to another format (spaceex)",
+        description="Export a spec to another tool's format.",
+    )
     formats = parser.add_subparsers(title="formats", metavar="FORMAT")
     sx = formats.add_parser(
-        "spaceex", help="spec -> SpaceEx .xml (+ .cfg)",
+        "spaceex",
+        help="spec -> SpaceEx .xml (+ .cfg)",
         description="Write a spec as a SpaceEx model and configuration (docs/spaceex.md).",
-        epilog="example:\n  hybrid export spaceex specs/thermostat.yaml -o thermostat.xml --cfg thermostat.cfg",
+        epilog="example:\n  hybrid export spaceex specs/thermostat.yaml -o th.xml --cfg th.cfg",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     sx.add_argument("spec", metavar="SPEC")
@@ -112,8 +122,12 @@ def run_export(args: argparse.Namespace) -> int:
 
     spec = load_spec(args.spec)
     if spec.plugin is not None:
-        raise SpecError([f"{args.spec}: plugin {spec.plugin.name!r}: a plug-in builds this automaton with "
-                         "Python callables, which SpaceEx cannot express"])
+        raise SpecError(
+            [
+                f"{args.spec}: plugin {spec.plugin.name!r}: a plug-in builds this automaton with "
+                "Python callables, which SpaceEx cannot express"
+            ]
+        )
     try:
         xml = export_xml(spec.automaton, spec.options)
         cfg = export_cfg(spec.automaton, spec.options) if args.cfg else None

@@ -54,7 +54,11 @@ def run_samples(args: argparse.Namespace, spec: Any, options: Any, failed: froze
         automaton = base.with_changes(initial_location=location, initial_state=state)
         runs.append((location, state, simulate(automaton, options)))
     out = sys.stderr if args.json == "-" else sys.stdout
-    doc = {"samples": [{"initial_location": loc, "initial_state": st, "run": tr.to_dict()} for loc, st, tr in runs]}
+    doc = {
+        "samples": [
+            {"initial_location": loc, "initial_state": st, "run": tr.to_dict()} for loc, st, tr in runs
+        ]
+    }
     try:
         if args.json == "-":
             sys.stdout.write(json.dumps(json_safe(doc)) + "\n")
@@ -73,6 +77,8 @@ def run_samples(args: argparse.Namespace, spec: Any, options: Any, failed: froze
     for i, (loc, st, tr) in enumerate(runs):
         point = ", ".join(f"{k} = {v:.6g}" for k, v in st.items())
         term = tr.termination
-        print(f"sample {i}: {loc} at {point}: {term.cause} at t = {term.t:.9g} after {len(tr.jumps)} jump(s)",
-              file=out)
+        print(
+            f"sample {i}: {loc} at {point}: {term.cause} at t = {term.t:.9g} after {len(tr.jumps)} jump(s)",
+            file=out,
+        )
     return 1 if any(tr.termination.cause in failed for _, _, tr in runs) else 0

@@ -79,7 +79,7 @@ def register(subparsers: Any) -> None:
         help="variables to draw with --plot (default: the automaton's metadata 'plot_variables', else all)",
     )
     parser.add_argument("--sample", type=int, metavar="N",
-                        help="simulate N points drawn from the initial set (initial.box); see docs/spaceex.md")
+                        help="simulate N points drawn from the initial set (initial.box); docs/spaceex.md")
     parser.add_argument("--seed", type=int, default=0, metavar="S", help="seed of --sample (default 0)")
     parser.set_defaults(handler=run)
 

@@ -111,8 +111,10 @@ class Network:
         for c in self.components:
             for e in c.edges:
                 if e.label is not None and e.label not in c.labels:
-                    raise ModelError(f"instance {c.name!r}: edge {e.source} -> {e.target} has unknown "
-                                     f"label {e.label!r}; labels: {known_list(c.labels)}")
+                    raise ModelError(
+                        f"instance {c.name!r}: edge {e.source} -> {e.target} has unknown "
+                        f"label {e.label!r}; labels: {known_list(c.labels)}"
+                    )
 
     @property
     def varying(self) -> tuple[int, ...]:
@@ -125,8 +127,10 @@ class Network:
         name = SEPARATOR.join(key[i] for i in self.varying)
         other = self._names.setdefault(name, key)
         if other != key:
-            raise ModelError(f"product locations {other} and {key} would both be named {name!r}; "
-                             "rename a component location (names must not contain '__')")
+            raise ModelError(
+                f"product locations {other} and {key} would both be named {name!r}; "
+                "rename a component location (names must not contain '__')"
+            )
         return name
 
     def key_of(self, name: str) -> ProductKey:
@@ -156,11 +160,15 @@ class Network:
                 if len(c.locations) == 1:
                     loc = next(iter(c.locations))
                 else:
-                    raise ModelError(f"network {self.name!r}: no initial location for instance {c.name!r}; "
-                                     f"its locations: {known_list(c.locations)}")
+                    raise ModelError(
+                        f"network {self.name!r}: no initial location for instance {c.name!r}; "
+                        f"its locations: {known_list(c.locations)}"
+                    )
             if loc not in c.locations:
-                raise ModelError(f"initial location {loc!r} of instance {c.name!r} is unknown; "
-                                 f"its locations: {known_list(c.locations)}")
+                raise ModelError(
+                    f"initial location {loc!r} of instance {c.name!r} is unknown; "
+                    f"its locations: {known_list(c.locations)}"
+                )
             key.append(loc)
         return tuple(key)
 
@@ -184,8 +192,13 @@ class Network:
         where = f"location {name!r}"
         flow = {v: parse_expression(flows.get(v, "0"), None, f"{where} flow {v!r}") for v in self.variables}
         alg = {z: parse_expression(e, None, f"{where} algebraic {z!r}") for z, e in algebraic.items()}
-        loc = Location(name, MappingProxyType(flow), _condition(_conj(invariants), f"{where} invariant"),
-                       MappingProxyType(alg), urgent=urgent)
+        loc = Location(
+            name,
+            MappingProxyType(flow),
+            _condition(_conj(invariants), f"{where} invariant"),
+            MappingProxyType(alg),
+            urgent=urgent,
+        )
         self._locations[key] = loc
         return loc
 
@@ -237,7 +250,9 @@ class Network:
             target=target_name,
             label=parts[0][1].label,
             guard=_condition(_conj([e.guard for _, e in parts]), f"{where} guard"),
-            reset=MappingProxyType({v: parse_expression(x, None, f"{where} reset {v!r}") for v, x in reset.items()}),
+            reset=MappingProxyType(
+                {v: parse_expression(x, None, f"{where} reset {v!r}") for v, x in reset.items()}
+            ),
             priority=min(e.priority for _, e in parts),
             urgency=urgency,
         )
@@ -259,8 +274,10 @@ class Network:
                 nxt = self._names[e.target]
                 if nxt not in seen:
                     if len(seen) >= limit:
-                        raise ModelError(f"network {self.name!r}: more than {limit} reachable product "
-                                         "locations; simulate it on the fly instead of flattening")
+                        raise ModelError(
+                            f"network {self.name!r}: more than {limit} reachable product "
+                            "locations; simulate it on the fly instead of flattening"
+                        )
                     seen.add(nxt)
                     order.append(nxt)
                     stack.append(nxt)

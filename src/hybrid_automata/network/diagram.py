@@ -39,8 +39,14 @@ def network_graph(network: Network) -> nx.MultiDiGraph:
             )
         for e in c.edges:
             graph.add_edge(
-                f"{c.name}.{e.source}", f"{c.name}.{e.target}", key=key, label=e.label,
-                display=e.label or "", guard=e.guard, reset=dict(e.reset), priority=e.priority,
+                f"{c.name}.{e.source}",
+                f"{c.name}.{e.target}",
+                key=key,
+                label=e.label,
+                display=e.label or "",
+                guard=e.guard,
+                reset=dict(e.reset),
+                priority=e.priority,
             )
             key += 1
     return graph

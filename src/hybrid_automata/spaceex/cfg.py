@@ -22,11 +22,23 @@ from .xml_reader import SpaceExError
 __all__ = ["Bound", "Cfg", "InitialConditions", "parse_initially", "read_cfg"]
 
 #: cfg keys that only steer SpaceEx's reachability algorithms.
-REACHABILITY_KEYS = frozenset({
-    "scenario", "directions", "set-aggregation", "sampling-time", "iter-max", "output-variables",
-    "output-format", "flowpipe-tolerance", "flowpipe-tolerance-rel", "clustering", "verbosity",
-    "output-error", "output-file",
-})
+REACHABILITY_KEYS = frozenset(
+    {
+        "scenario",
+        "directions",
+        "set-aggregation",
+        "sampling-time",
+        "iter-max",
+        "output-variables",
+        "output-format",
+        "flowpipe-tolerance",
+        "flowpipe-tolerance-rel",
+        "clustering",
+        "verbosity",
+        "output-error",
+        "output-file",
+    }
+)
 
 
 @dataclass
@@ -117,8 +129,11 @@ def parse_initially(text: str) -> InitialConditions:
             raise UnsupportedError(f"initial constraint {conj!r} is not a bound on one variable")
         terms = [p.strip() for p in parts[0::2]]
         ops = parts[1::2]
-        names = [i for i, term in enumerate(terms) if tokens(term) and tokens(term)[0][0] == "name"
-                 and len(tokens(term)) == 1]
+        names = [
+            i
+            for i, term in enumerate(terms)
+            if tokens(term) and tokens(term)[0][0] == "name" and len(tokens(term)) == 1
+        ]
         if len(names) != 1:
             raise UnsupportedError(f"initial constraint {conj!r} must bound exactly one variable by numbers")
         i = names[0]

@@ -45,21 +45,28 @@ def _spaceex(text: str, where: str) -> str:
             return repr(node.value)
         if isinstance(node, ast.Name):
             if node.id == "t":
-                raise ExportError(f"{where}: uses the time t, which SpaceEx does not have (add a clock "
-                                  "variable with derivative 1)")
+                raise ExportError(
+                    f"{where}: uses the time t, which SpaceEx does not have (add a clock "
+                    "variable with derivative 1)"
+                )
             if node.id == "pi":
                 return "3.141592653589793"
             return node.id
         if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub | ast.UAdd):
             sign = "-" if isinstance(node.op, ast.USub) else ""
-            return f"{sign}({walk(node.operand)})" if not isinstance(node.operand, ast.Name | ast.Constant) \
+            return (
+                f"{sign}({walk(node.operand)})"
+                if not isinstance(node.operand, ast.Name | ast.Constant)
                 else f"{sign}{walk(node.operand)}"
+            )
         if isinstance(node, ast.BinOp) and type(node.op) in _BIN:
             return f"({walk(node.left)} {_BIN[type(node.op)]} {walk(node.right)})"
         if isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
             if node.func.id not in SPACEEX_FUNCTIONS:
-                raise ExportError(f"{where}: the function {node.func.id}() has no SpaceEx counterpart "
-                                  f"(SpaceEx functions: {', '.join(sorted(SPACEEX_FUNCTIONS))})")
+                raise ExportError(
+                    f"{where}: the function {node.func.id}() has no SpaceEx counterpart "
+                    f"(SpaceEx functions: {', '.join(sorted(SPACEEX_FUNCTIONS))})"
+                )
             return f"{node.func.id}({', '.join(walk(a) for a in node.args)})"
         if isinstance(node, ast.Compare) and len(node.ops) == 1 and type(node.ops[0]) in _CMP:
             return f"{walk(node.left)} {_CMP[type(node.ops[0])]} {walk(node.comparators[0])}"
@@ -82,7 +89,7 @@ def _balanced(text: str) -> bool:
 def _atom(a: Atom, where: str) -> str:
     if a.kind == "ne":
         raise ExportError(f"{where}: {a.text!r}: SpaceEx conditions cannot say '!='")
-    if a.text.startswith("not ") or a.kind == "eq" and "==" not in a.text:
+    if a.text.startswith("not ") or (a.kind == "eq" and "==" not in a.text):
         op = {"ge": ">=", "gt": ">", "eq": "=="}[a.kind]
         return f"{_spaceex(a.s.text, where)} {op} 0"
     return _spaceex(a.text, where)
@@ -97,8 +104,10 @@ def _condition(c: Condition, where: str) -> str:
         return " & ".join(_condition(x, where) for x in c.children)
     if not c.children:
         return "false"
-    raise ExportError(f"{where}: a disjunction ('or') cannot be written in a SpaceEx invariant or guard "
-                      "(split the edge, or the location)")
+    raise ExportError(
+        f"{where}: a disjunction ('or') cannot be written in a SpaceEx invariant or guard "
+        "(split the edge, or the location)"
+    )
 
 
 def _ident(name: str) -> str:
@@ -109,14 +118,18 @@ def export_xml(m: HybridAutomaton, options: SimulationOptions | None = None) -> 
     """The SpaceEx model of ``m`` (see the module docstring)."""
     options = options or SimulationOptions()
     if m.inputs:
-        raise ExportError(f"automaton {m.name!r}: inputs w(t) cannot be written in SpaceEx (model them "
-                          "as variables with a clock)")
+        raise ExportError(
+            f"automaton {m.name!r}: inputs w(t) cannot be written in SpaceEx (model them "
+            "as variables with a clock)"
+        )
     if m.signals:
         raise ExportError(f"automaton {m.name!r}: signals are plug-in callables; SpaceEx cannot express them")
     sysid = _ident(m.name)
-    lines = ['<?xml version="1.0" encoding="UTF-8"?>',
-             '<sspaceex xmlns="http://www-verimag.imag.fr/xml-namespaces/sspaceex" version="0.2" math="SpaceEx">',
-             f'  <component id="{sysid}_template">']
+    lines = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        '<sspaceex xmlns="http://www-verimag.imag.fr/xml-namespaces/sspaceex" version="0.2" math="SpaceEx">',
+        f'  <component id="{sysid}_template">',
+    ]
     for v in m.variables:
         lines.append(f'    <param name="{v}" type="real" local="false" d1="1" d2="1" dynamics="any" />')
     for p in m.parameters:
@@ -133,8 +146,9 @@ def export_xml(m: HybridAutomaton, options: SimulationOptions | None = None) -> 
         if loc.urgent:
             flow = "false"
         else:
-            flow = " &amp; ".join(f"{v}' == {escape(_spaceex(e.text, f'{where} flow {v!r}'))}"
-                                  for v, e in loc.flow.items())
+            flow = " &amp; ".join(
+                f"{v}' == {escape(_spaceex(e.text, f'{where} flow {v!r}'))}" for v, e in loc.flow.items()
+            )
         inv = escape(_condition(loc.invariant, f"{where} invariant"))
         lines.append(f'    <location id="{ids[loc.name]}" name={quoteattr(loc.name)}>')
         if inv != "true":
@@ -156,14 +170,18 @@ def export_xml(m: HybridAutomaton, options: SimulationOptions | None = None) -> 
         if guard != "true":
             lines.append(f"      <guard>{escape(guard)}</guard>")
         if e.reset:
-            assign = " & ".join(f"{v} := {_spaceex(x.text, f'{where} reset {v!r}')}" for v, x in e.reset.items())
+            assign = " & ".join(
+                f"{v} := {_spaceex(x.text, f'{where} reset {v!r}')}" for v, x in e.reset.items()
+            )
             lines.append(f"      <assignment>{escape(assign)}</assignment>")
         lines.append("    </transition>")
     lines.append("  </component>")
     lines.append(f'  <component id="{sysid}">')
     for v in m.variables:
-        lines.append(f'    <param name="{v}" type="real" local="false" d1="1" d2="1" dynamics="any" '
-                     'controlled="true" />')
+        lines.append(
+            f'    <param name="{v}" type="real" local="false" d1="1" d2="1" dynamics="any" '
+            'controlled="true" />'
+        )
     for lab in m.labels:
         lines.append(f'    <param name="{lab}" type="label" local="false" />')
     lines.append(f'    <bind component="{sysid}_template" as="{sysid}_1">')
@@ -189,17 +207,22 @@ def export_cfg(m: HybridAutomaton, options: SimulationOptions | None = None) -> 
         else:
             parts.append(f"{v} == {float(m.initial_state[v])!r}")
     parts.append(f"loc({sysid}_1) == {m.initial_location}")
-    return "\n".join([
-        "# SpaceEx configuration written by hybrid export spaceex",
-        f'system = "{sysid}"',
-        f'initially = "{" & ".join(parts)}"',
-        'scenario = "supp"',
-        'directions = "oct"',
-        f"sampling-time = {max((options.t_end - options.t0) / 1000, 1e-6)!r}",
-        f"time-horizon = {options.t_end!r}",
-        "iter-max = -1",
-        f'output-variables = "{", ".join(m.variables)}"',
-        'output-format = "GEN"',
-        f"rel-err = {options.rtol!r}",
-        f"abs-err = {options.atol!r}",
-    ]) + "\n"
+    return (
+        "\n".join(
+            [
+                "# SpaceEx configuration written by hybrid export spaceex",
+                f'system = "{sysid}"',
+                f'initially = "{" & ".join(parts)}"',
+                'scenario = "supp"',
+                'directions = "oct"',
+                f"sampling-time = {max((options.t_end - options.t0) / 1000, 1e-6)!r}",
+                f"time-horizon = {options.t_end!r}",
+                "iter-max = -1",
+                f'output-variables = "{", ".join(m.variables)}"',
+                'output-format = "GEN"',
+                f"rel-err = {options.rtol!r}",
+                f"abs-err = {options.atol!r}",
+            ]
+        )
+        + "\n"
+    )

@@ -79,15 +79,23 @@ class _Importer:
         self.notes: list[str] = []
         self.system = system or (cfg.values.get("system") if cfg else None) or self._last_network()
         if self.system not in model.components:
-            raise SpaceExError(model.filename, None,
-                               f"system component {self.system!r} not found; components: "
-                               f"{', '.join(model.components)}")
+            raise SpaceExError(
+                model.filename,
+                None,
+                f"system component {self.system!r} not found; components: {', '.join(model.components)}",
+            )
         self.instances: list[_Instance] = []
         self.variables: list[str] = []
         self.constants: list[str] = []
         self.labels: list[str] = []
         self.leaf: dict[str, list[str]] = {}  # SpaceEx leaf name -> network names (locals)
         self.dotted: dict[str, str] = {}  # SpaceEx dotted path -> network name
+
+    def cfg_error(self, key: str, message: str) -> SpaceExError:
+        """An error about cfg entry ``key`` (``file:line: key: message``)."""
+        if self.cfg is None:
+            return SpaceExError(self.model.filename, None, message)
+        return self.cfg.error(key, message)
 
     def _last_network(self) -> str:
         nets = [c for c in self.model.components.values() if isinstance(c, SxNetwork)]
@@ -107,8 +115,10 @@ class _Importer:
         for p in comp.params.values():
             name = _safe(p.name)
             if name != p.name.replace(".", "_"):
-                self.notes.append(f"renamed SpaceEx name {p.name!r} to {name!r} ({p.name!r} is reserved here: "
-                                  "t is the time)")
+                self.notes.append(
+                    f"renamed SpaceEx name {p.name!r} to {name!r} ({p.name!r} is reserved here: "
+                    "t is the time)"
+                )
             env[p.name] = ("name", name)
             self._declare(self._kind(p), name, p.name)
         if isinstance(comp, SxBase):
@@ -120,9 +130,13 @@ class _Importer:
         if p.type == "label":
             return "label"
         if p.type != "real":
-            raise self.model.error(p.line, f"param {p.name!r} has type {p.type!r}; only real and label are supported")
+            raise self.model.error(
+                p.line, f"param {p.name!r} has type {p.type!r}; only real and label are supported"
+            )
         if (p.dims[0], p.dims[1]) != ("1", "1"):
-            raise self.model.error(p.line, f"param {p.name!r} has dimensions {p.dims}; only scalars are supported")
+            raise self.model.error(
+                p.line, f"param {p.name!r} has dimensions {p.dims}; only scalars are supported"
+            )
         return "const" if p.dynamics == "const" else "real"
 
     def _walk(self, net: SxNetwork, env: dict[str, tuple[str, str]], prefix: str, dotted: str) -> None:
@@ -146,8 +160,10 @@ class _Importer:
                     inner[key] = env[value]
                 else:
                     raise self.model.error(
-                        line, f"bind {b.name!r}: map {key!r} -> {value!r}: only a number or a param of "
-                        f"{net.id!r} is supported")
+                        line,
+                        f"bind {b.name!r}: map {key!r} -> {value!r}: only a number or a param of "
+                        f"{net.id!r} is supported",
+                    )
             path, dpath = f"{prefix}{b.name}_", f"{dotted}{b.name}."
             for p in comp.params.values():
                 if p.name in inner:
@@ -170,7 +186,9 @@ class _Importer:
         names = [loc.name for loc in base.locations]
         dup = {n for n in names if names.count(n) > 1}
         if dup:
-            raise self.model.error(base.line, f"component {base.id!r}: duplicate location name {sorted(dup)[0]!r}")
+            raise self.model.error(
+                base.line, f"component {base.id!r}: duplicate location name {sorted(dup)[0]!r}"
+            )
         kinds = {p.name: self._kind(p) for p in base.params.values()}
         known = {_safe(n) for n in base.params}
         locations: dict[str, Any] = {}
@@ -191,7 +209,8 @@ class _Importer:
             locations[_safe(loc.name)] = spec
         edges = []
         for tr in base.transitions:
-            where = f"component {base.id!r} transition {ids.get(tr.source, tr.source)} -> {ids.get(tr.target, tr.target)}"
+            src, dst = ids.get(tr.source, tr.source), ids.get(tr.target, tr.target)
+            where = f"component {base.id!r} transition {src} -> {dst}"
             for end in (tr.source, tr.target):
                 if end not in ids:
                     raise self.model.error(tr.line, f"{where}: unknown location id {end!r}")
@@ -242,9 +261,12 @@ def import_model(model: SxModel, cfg: Cfg | None = None, system: str | None = No
     for name in imp.constants:
         bound = ic.bounds.get(_cfg_key(imp, name, ic)) if ic else None
         if bound is None or bound.low != bound.high:
-            raise SpaceExError(model.filename, None,
-                               f"constant {name!r} of the system has no value: give '{name} == VALUE' in the "
-                               "cfg's initially")
+            raise SpaceExError(
+                model.filename,
+                None,
+                f"constant {name!r} of the system has no value: give '{name} == VALUE' in the "
+                "cfg's initially",
+            )
         parameters[name] = bound.low
     templates: dict[str, dict[str, Any]] = {}
     for inst in imp.instances:
@@ -260,12 +282,13 @@ def import_model(model: SxModel, cfg: Cfg | None = None, system: str | None = No
         for p, (kind, value) in inst.env.items():
             if kind == "num":
                 if imp._kind(inst.base.params[p]) != "const":
-                    raise model.error(inst.line, f"instance {inst.path!r}: variable {p!r} is mapped to the number "
-                                      f"{value}; only constants may be")
+                    raise model.error(
+                        inst.line,
+                        f"instance {inst.path!r}: variable {p!r} is mapped to the number "
+                        f"{value}; only constants may be",
+                    )
                 constants[_safe(p)] = float(value)
-            elif value != _safe(p):
-                bind[_safe(p)] = value
-            elif imp._kind(inst.base.params[p]) != "const":
+            elif value != _safe(p) or imp._kind(inst.base.params[p]) != "const":
                 bind[_safe(p)] = value
             else:
                 bind[_safe(p)] = value
@@ -343,16 +366,13 @@ def _initial(imp: _Importer, ic: Any, instances: dict[str, Any], templates: dict
         for key, bound in ic.bounds.items():
             name = _resolve(imp, key)
             if name is None:
-                raise imp.cfg.error("initially", f"unknown or ambiguous variable {key!r}") if imp.cfg else \
-                    SpaceExError(imp.model.filename, None, f"unknown variable {key!r}")
+                raise imp.cfg_error("initially", f"unknown or ambiguous variable {key!r}")
             if name in imp.constants:
                 continue
             if not (math.isfinite(bound.low) and math.isfinite(bound.high)):
-                raise imp.cfg.error("initially", f"{key!r} needs finite lower and upper bounds") if imp.cfg else \
-                    SpaceExError(imp.model.filename, None, f"{key!r} is unbounded")
+                raise imp.cfg_error("initially", f"{key!r} needs finite lower and upper bounds")
             if bound.low > bound.high:
-                raise imp.cfg.error("initially", f"the bounds of {key!r} are empty") if imp.cfg else \
-                    SpaceExError(imp.model.filename, None, f"{key!r} is empty")
+                raise imp.cfg_error("initially", f"the bounds of {key!r} are empty")
             if bound.low == bound.high:
                 state[name] = bound.low
             else:
@@ -367,8 +387,11 @@ def _initial(imp: _Importer, ic: Any, instances: dict[str, Any], templates: dict
         for inst, loc in ic.locations.items():
             path = _safe(inst)
             if path not in instances:
-                raise imp.cfg.error("initially", f"loc({inst}): unknown instance; instances: "  # type: ignore[union-attr]
-                                    f"{', '.join(instances)}")
+                raise imp.cfg_error(
+                    "initially",
+                    f"loc({inst}): unknown instance; instances: "
+                    f"{', '.join(instances)}",
+                )
             locs[path] = _safe(loc)
         out["location"] = locs
     out["state"] = state
@@ -401,7 +424,7 @@ def _forbidden(imp: _Importer, text: str) -> tuple[str, dict[str, set[str]]]:
     def loc_atom(m: re.Match[str]) -> str:
         inst, loc = _safe(m.group(1)), _safe(m.group(2))
         if inst not in paths:
-            raise imp.cfg.error("forbidden", f"loc({m.group(1)}): unknown instance")  # type: ignore[union-attr]
+            raise imp.cfg_error("forbidden", f"loc({m.group(1)}): unknown instance")
         indicators.setdefault(inst, set()).add(loc)
         return f"{inst}_in_{loc} >= 0.5"
 
@@ -412,11 +435,11 @@ def _forbidden(imp: _Importer, text: str) -> tuple[str, dict[str, set[str]]]:
             return name
         resolved = _resolve(imp, name)
         if resolved is None:
-            raise imp.cfg.error("forbidden", f"unknown or ambiguous name {name!r}")  # type: ignore[union-attr]
+            raise imp.cfg_error("forbidden", f"unknown or ambiguous name {name!r}")
         return resolved
 
     try:
         condition = translate(replaced, rename)
     except UnsupportedError as exc:
-        raise imp.cfg.error("forbidden", f"unsupported: {exc}") from None  # type: ignore[union-attr]
+        raise imp.cfg_error("forbidden", f"unsupported: {exc}") from None
     return f"not ({condition})", indicators

@@ -15,11 +15,11 @@ from collections.abc import Callable
 
 __all__ = [
     "UnsupportedError",
+    "parse_assignment",
+    "parse_flow",
     "split_conjuncts",
     "translate",
     "translate_condition",
-    "parse_flow",
-    "parse_assignment",
 ]
 
 _TOKEN = re.compile(
@@ -42,7 +42,7 @@ def tokens(text: str) -> list[tuple[str, str]]:
         if m is None or m.end() == pos:
             if text[pos:].strip() == "":
                 break
-            raise UnsupportedError(f"cannot read {text[pos:pos + 20]!r} in {text!r}")
+            raise UnsupportedError(f"cannot read {text[pos : pos + 20]!r} in {text!r}")
         kind = m.lastgroup or ""
         out.append((kind, m.group(kind)))
         pos = m.end()
@@ -64,7 +64,7 @@ def split_conjuncts(text: str) -> list[str]:
         if ch == "&" and depth == 0:
             parts.append("".join(current))
             current = []
-            i += 2 if text[i:i + 2] == "&&" else 1
+            i += 2 if text[i : i + 2] == "&&" else 1
             continue
         current.append(ch)
         i += 1

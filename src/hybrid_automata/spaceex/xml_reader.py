@@ -113,10 +113,10 @@ class _LineBuilder(ET.TreeBuilder):
         self.lines: dict[int, int] = {}
         self.parser: DefusedXMLParser | None = None
 
-    def start(self, tag: str, attrs: dict[str, str]) -> ET.Element:  # type: ignore[override]
+    def start(self, tag: str, attrs: dict[str, str]) -> ET.Element:
         el = super().start(tag, attrs)
         assert self.parser is not None
-        self.lines[id(el)] = int(self.parser.parser.CurrentLineNumber)  # type: ignore[attr-defined]
+        self.lines[id(el)] = int(self.parser.parser.CurrentLineNumber)
         return el
 
 
@@ -177,8 +177,12 @@ def parse_model(data: bytes, filename: str = "<model>") -> SxModel:
             if not name:
                 raise model.error(line(p), "param without a name")
             params[name] = SxParam(
-                name, p.get("type", "real"), p.get("local", "false") == "true",
-                p.get("dynamics", "any"), line(p), (p.get("d1", "1"), p.get("d2", "1")),
+                name,
+                p.get("type", "real"),
+                p.get("local", "false") == "true",
+                p.get("dynamics", "any"),
+                line(p),
+                (p.get("d1", "1"), p.get("d2", "1")),
             )
         binds = [b for b in comp if _local(b.tag) == "bind"]
         if binds:
@@ -189,8 +193,15 @@ def parse_model(data: bytes, filename: str = "<model>") -> SxModel:
             if _local(loc.tag) != "location":
                 continue
             kids = {_local(k.tag): k for k in loc}
-            locations.append(SxLocation(loc.get("id", ""), loc.get("name", "") or f"loc{loc.get('id', '')}",
-                                        _text(kids.get("invariant")), _text(kids.get("flow")), line(loc)))
+            locations.append(
+                SxLocation(
+                    loc.get("id", ""),
+                    loc.get("name", "") or f"loc{loc.get('id', '')}",
+                    _text(kids.get("invariant")),
+                    _text(kids.get("flow")),
+                    line(loc),
+                )
+            )
         transitions = []
         for tr in comp:
             if _local(tr.tag) != "transition":
@@ -198,11 +209,18 @@ def parse_model(data: bytes, filename: str = "<model>") -> SxModel:
             kids = {_local(k.tag): k for k in tr}
             label = _text(kids.get("label")) or None
             prio = tr.get("priority")
-            transitions.append(SxTransition(
-                tr.get("source", ""), tr.get("target", ""), label, _text(kids.get("guard")),
-                _text(kids.get("assignment")), tr.get("asap", "false") == "true", line(tr),
-                int(prio) if prio is not None and prio.lstrip("-").isdigit() else None,
-            ))
+            transitions.append(
+                SxTransition(
+                    tr.get("source", ""),
+                    tr.get("target", ""),
+                    label,
+                    _text(kids.get("guard")),
+                    _text(kids.get("assignment")),
+                    tr.get("asap", "false") == "true",
+                    line(tr),
+                    int(prio) if prio is not None and prio.lstrip("-").isdigit() else None,
+                )
+            )
         model.components[cid] = SxBase(cid, params, locations, transitions, line(comp))
     if not model.components:
         raise model.error(line(root), "no <component> in the model")

@@ -385,7 +385,8 @@ def initial_set_of(
             errors.add(("initial", "box", v), f"box of {v!r} needs finite bounds with low <= high")
     for i, name in enumerate(initial.locations):
         if name not in loc_names:
-            errors.add(("initial", "locations", i), f"unknown location {name!r}; known: {known_list(loc_names)}")
+            errors.add(("initial", "locations", i),
+                       f"unknown location {name!r}; known: {known_list(loc_names)}")
     state = {v: 0.5 * (lo + hi) for v, (lo, hi) in initial.box.items()}
     state.update(initial.state)
     if not initial.box and not initial.locations:

@@ -47,16 +47,23 @@ def _component(name: str, spec: Any, errors: Any) -> Component | None:
         except HybridAutomatonError as exc:
             errors.add((*base, "locations", lname, "invariant"), str(exc))
             ok = False
-        locations.append(ComponentLocation(lname, {v: _text(e) for v, e in loc.flow.items()},
-                                           _text(loc.invariant), loc.urgent,
-                                           {z: _text(e) for z, e in loc.algebraic.items()}))
+        locations.append(
+            ComponentLocation(
+                lname,
+                {v: _text(e) for v, e in loc.flow.items()},
+                _text(loc.invariant),
+                loc.urgent,
+                {z: _text(e) for z, e in loc.algebraic.items()},
+            )
+        )
     edges = []
     for i, e in enumerate(spec.edges):
         path = (*base, "edges", i)
         for key in ("source", "target"):
             if getattr(e, key) not in spec.locations:
-                errors.add((*path, key), f"unknown location {getattr(e, key)!r}; known: "
-                           f"{known_list(spec.locations)}")
+                errors.add(
+                    (*path, key), f"unknown location {getattr(e, key)!r}; known: {known_list(spec.locations)}"
+                )
                 ok = False
         if e.label is not None and e.label not in spec.labels:
             errors.add((*path, "label"), f"unknown label {e.label!r}; known: {known_list(spec.labels)}")
@@ -76,12 +83,28 @@ def _component(name: str, spec: Any, errors: Any) -> Component | None:
             except HybridAutomatonError as exc:
                 errors.add((*path, "reset", v), str(exc))
                 ok = False
-        edges.append(ComponentEdge(e.source, e.target, e.label, _text(e.guard),
-                                   {v: _text(x) for v, x in e.reset.items()}, e.priority, e.urgency))
+        edges.append(
+            ComponentEdge(
+                e.source,
+                e.target,
+                e.label,
+                _text(e.guard),
+                {v: _text(x) for v, x in e.reset.items()},
+                e.priority,
+                e.urgency,
+            )
+        )
     if not ok:
         return None
-    return Component(name, tuple(spec.variables), tuple(locations), tuple(edges), tuple(spec.labels),
-                     dict(spec.parameters), spec.description)
+    return Component(
+        name,
+        tuple(spec.variables),
+        tuple(locations),
+        tuple(edges),
+        tuple(spec.labels),
+        dict(spec.parameters),
+        spec.description,
+    )
 
 
 Path = tuple[str | int, ...]
@@ -93,17 +116,23 @@ def build_network(doc: SpecDocument, errors: Any) -> Network | None:
         errors.add((), "a network spec needs both 'components' and 'network'")
         return None
     if doc.locations or doc.edges:
-        errors.add(("locations",) if doc.locations else ("edges",),
-                   "a network spec has no top-level locations or edges: put them in components")
+        errors.add(
+            ("locations",) if doc.locations else ("edges",),
+            "a network spec has no top-level locations or edges: put them in components",
+        )
     if doc.inputs or doc.signals:
-        errors.add(("inputs",) if doc.inputs else ("signals",), "inputs and signals are not supported in networks")
+        errors.add(
+            ("inputs",) if doc.inputs else ("signals",), "inputs and signals are not supported in networks"
+        )
     components = {name: _component(name, spec, errors) for name, spec in doc.components.items()}
     instances = []
     for iname, inst in doc.network.items():
         comp = components.get(inst.component)
         if inst.component not in components:
-            errors.add(("network", iname, "component"),
-                       f"unknown component {inst.component!r}; known: {known_list(components)}")
+            errors.add(
+                ("network", iname, "component"),
+                f"unknown component {inst.component!r}; known: {known_list(components)}",
+            )
             continue
         if comp is None:
             continue
@@ -126,23 +155,40 @@ def build_network(doc: SpecDocument, errors: Any) -> Network | None:
     locs = initial.location if isinstance(initial.location, dict) else {}
     try:
         network = Network(
-            doc.name, tuple(instances), tuple(variables), dict(doc.parameters), locs, state,
-            InitialSet({v: (float(a), float(b)) for v, (a, b) in initial.box.items()}, tuple(initial.locations))
-            if initial.box or initial.locations else None,
+            doc.name,
+            tuple(instances),
+            tuple(variables),
+            dict(doc.parameters),
+            locs,
+            state,
+            InitialSet(
+                {v: (float(a), float(b)) for v, (a, b) in initial.box.items()}, tuple(initial.locations)
+            )
+            if initial.box or initial.locations
+            else None,
             doc.description,
         )
         if isinstance(initial.location, str):
-            network.initial_locations = dict(zip((c.name for c in instances),
-                                                 network.key_of(initial.location), strict=True))
+            network.initial_locations = dict(
+                zip((c.name for c in instances), network.key_of(initial.location), strict=True)
+            )
         elif not locs:
             from ..initial_sets import choose_location, choose_network_location
             from ..network import ProductAutomaton
 
             names = [c.name for c in instances]
-            product = ProductAutomaton(network, initial.locations[0] if initial.locations else
-                                       network.name_of(tuple(next(iter(c.locations)) for c in instances)), state)
-            chosen = (choose_location(product, state, initial.locations) if initial.locations
-                      else choose_network_location(product, state))
+            product = ProductAutomaton(
+                network,
+                initial.locations[0]
+                if initial.locations
+                else network.name_of(tuple(next(iter(c.locations)) for c in instances)),
+                state,
+            )
+            chosen = (
+                choose_location(product, state, initial.locations)
+                if initial.locations
+                else choose_network_location(product, state)
+            )
             network.initial_locations = dict(zip(names, network.key_of(chosen), strict=True))
         missing = [v for v in variables if v not in state]
         if missing:

@@ -28,8 +28,17 @@ def simulation_section(options: SimulationOptions) -> dict[str, Any]:
     default = SimulationOptions().to_dict()
     mine = options.to_dict()
     out: dict[str, Any] = {}
-    for key in ("t_end", "method", "rtol", "atol", "max_step", "max_jumps", "event_tol", "euler_dt",
-                "transitions"):
+    for key in (
+        "t_end",
+        "method",
+        "rtol",
+        "atol",
+        "max_step",
+        "max_jumps",
+        "event_tol",
+        "euler_dt",
+        "transitions",
+    ):
         if mine[key] != default[key]:
             out[key] = float("inf") if mine[key] == "inf" else mine[key]
     if (mine["zeno_jumps"], mine["zeno_window"]) != (default["zeno_jumps"], default["zeno_window"]):

@@ -36,8 +36,14 @@ def test_rename_text_renames_names_only_and_substitutes_numbers() -> None:
 
 
 def ticker(period: float | None = None) -> Component:
-    return Component("ticker", ("c",), (ComponentLocation("run", {"c": "1"}, "c <= P"),),
-                     (ComponentEdge("run", "run", "tick", "c >= P", {"c": "0"}),), ("tick",), {"P": period})
+    return Component(
+        "ticker",
+        ("c",),
+        (ComponentLocation("run", {"c": "1"}, "c <= P"),),
+        (ComponentEdge("run", "run", "tick", "c >= P", {"c": "0"}),),
+        ("tick",),
+        {"P": period},
+    )
 
 
 def test_per_instance_constants_and_local_names() -> None:
@@ -62,10 +68,9 @@ def test_tick_network_reproduces_the_closed_form() -> None:
     assert [j.t for j in ticks] == pytest.approx([1.0, 2.0, 3.0], abs=1e-9)
     assert [j.t for j in tocks] == pytest.approx([1.5, 3.0], abs=1e-9)
     # h' = -k h between ticks (k = 0.25, the tank's per-instance constant), h += n (before the jump).
-    h, n = 1.0, 0
-    for j in ticks:
-        h = h * math.exp(-0.25) + n
-        n += 1
+    h = 1.0
+    for n, j in enumerate(ticks, start=1):
+        h = h * math.exp(-0.25) + (n - 1)
         assert j.state_after["h"] == pytest.approx(h, rel=1e-8)
         assert j.state_after["n"] == n and j.state_after["c"] == 0.0
     assert [j.target for j in ticks] == ["high", "low", "high"]
@@ -74,8 +79,14 @@ def test_tick_network_reproduces_the_closed_form() -> None:
 def test_product_is_built_on_demand() -> None:
     spec = load_spec(TICK)
     assert spec.network is not None
-    net = Network(spec.network.name, spec.network.components, spec.network.variables,
-                  spec.network.parameters, {"tank": "low"}, spec.network.initial_state)
+    net = Network(
+        spec.network.name,
+        spec.network.components,
+        spec.network.variables,
+        spec.network.parameters,
+        {"tank": "low"},
+        spec.network.initial_state,
+    )
     product = ProductAutomaton(net)
     assert net._locations == {}  # nothing composed before the run
     simulate_network(product, t_end=0.5)
@@ -96,13 +107,31 @@ def test_flatten_gives_the_same_trajectory() -> None:
 
 
 def test_a_label_blocks_when_one_partner_cannot_take_it() -> None:
-    door = Component("door", ("x",), (ComponentLocation("open", {"x": "1"}), ComponentLocation("shut", {})),
-                     (ComponentEdge("open", "shut", "close", "x >= 1"),), ("close",))
-    lock = Component("lock", ("y",), (ComponentLocation("free", {"y": "0"}), ComponentLocation("held", {})),
-                     (ComponentEdge("held", "free", "close"),), ("close",))
-    net = Network("n", (instantiate(Instance("d", door, {"close": "close"})),
-                        instantiate(Instance("l", lock, {"close": "close"}))),
-                  ("d_x", "l_y"), {}, {"d": "open", "l": "free"}, {"d_x": 0.0, "l_y": 0.0})
+    door = Component(
+        "door",
+        ("x",),
+        (ComponentLocation("open", {"x": "1"}), ComponentLocation("shut", {})),
+        (ComponentEdge("open", "shut", "close", "x >= 1"),),
+        ("close",),
+    )
+    lock = Component(
+        "lock",
+        ("y",),
+        (ComponentLocation("free", {"y": "0"}), ComponentLocation("held", {})),
+        (ComponentEdge("held", "free", "close"),),
+        ("close",),
+    )
+    net = Network(
+        "n",
+        (
+            instantiate(Instance("d", door, {"close": "close"})),
+            instantiate(Instance("l", lock, {"close": "close"})),
+        ),
+        ("d_x", "l_y"),
+        {},
+        {"d": "open", "l": "free"},
+        {"d_x": 0.0, "l_y": 0.0},
+    )
     assert net.outgoing(("open", "free")) == []  # the lock has no 'close' edge in 'free'
     (edge,) = net.outgoing(("open", "held"))
     assert (edge.source, edge.target, edge.label) == ("open__held", "shut__free", "close")
@@ -117,8 +146,13 @@ def test_two_controllers_of_one_variable_are_rejected() -> None:
 
 def test_conflicting_resets_of_synchronised_edges_are_rejected() -> None:
     a = instantiate(Instance("a", ticker(1.0), {"c": "c", "tick": "tick"}))
-    setter = Component("s", ("c",), (ComponentLocation("q", {}),),
-                       (ComponentEdge("q", "q", "tick", "true", {"c": "5"}),), ("tick",))
+    setter = Component(
+        "s",
+        ("c",),
+        (ComponentLocation("q", {}),),
+        (ComponentEdge("q", "q", "tick", "true", {"c": "5"}),),
+        ("tick",),
+    )
     b = instantiate(Instance("b", setter, {"c": "c", "tick": "tick"}))
     net = Network("n", (a, b), ("c",), {}, {}, {"c": 0.0})
     with pytest.raises(ModelError, match="both assign 'c'"):

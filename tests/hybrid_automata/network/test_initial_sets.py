@@ -65,8 +65,12 @@ def test_samples_are_seeded_inside_the_box_with_their_location(tmp_path: Path) -
 
 
 def test_sampling_needs_a_box(tmp_path: Path) -> None:
-    m = load_spec(write(tmp_path, SPEC.replace("  box: {x: [-1.0, 3.0]}", "  location: cold\n"
-                                               ).replace("{y: 3}", "{x: 0, y: 3}"))).automaton
+    m = load_spec(
+        write(
+            tmp_path,
+            SPEC.replace("  box: {x: [-1.0, 3.0]}", "  location: cold\n").replace("{y: 3}", "{x: 0, y: 3}"),
+        )
+    ).automaton
     with pytest.raises(InvalidInitialStateError, match="no initial box"):
         sample_initial(m, 2, 0)
 
@@ -81,8 +85,18 @@ def test_verify_varies_over_the_box_unless_told_otherwise(tmp_path: Path) -> Non
 def test_simulate_sample_cli(tmp_path: Path) -> None:
     spec = write(tmp_path)
     out = tmp_path / "runs.json"
-    result = hybrid("simulate", str(spec), "--sample", "3", "--seed", "1", "--json", str(out),
-                    "--csv", str(tmp_path / "run.csv"))
+    result = hybrid(
+        "simulate",
+        str(spec),
+        "--sample",
+        "3",
+        "--seed",
+        "1",
+        "--json",
+        str(out),
+        "--csv",
+        str(tmp_path / "run.csv"),
+    )
     assert result.returncode == 0, result.stderr
     doc = json.loads(out.read_text())
     assert len(doc["samples"]) == 3

@@ -26,10 +26,16 @@ def ramp(urgency: str | None, *extra: Edge, guard: str = "x >= 1") -> HybridAuto
     """x' = 1 in 'a' (invariant x <= 2); a -> b when ``guard``; b holds x."""
     edges = (Edge("a", "b", None, parse_condition(guard), {}, 0, urgency), *extra)
     return HybridAutomaton(
-        "ramp", ("x",),
-        (location_from_text("a", {"x": "1"}, "x <= 2"), location_from_text("b", {"x": "0"}),
-         location_from_text("c", {"x": "0"})),
-        edges, "a", {"x": 0.0},
+        "ramp",
+        ("x",),
+        (
+            location_from_text("a", {"x": "1"}, "x <= 2"),
+            location_from_text("b", {"x": "0"}),
+            location_from_text("c", {"x": "0"}),
+        ),
+        edges,
+        "a",
+        {"x": 0.0},
     )
 
 
@@ -58,9 +64,14 @@ def test_forced_edges_resolve_by_priority() -> None:
     m = ramp("forced", low_priority_first)
     (jump,) = simulate(m, **OPTS).jumps
     assert (jump.t, jump.target) == (pytest.approx(2.0, abs=1e-9), "b")  # priority 0 beats 1
-    first = HybridAutomaton(m.name, m.variables, m.locations,
-                            (Edge("a", "c", None, parse_condition("x >= 0.5"), {}, -1, "forced"), *m.edges),
-                            "a", {"x": 0.0})
+    first = HybridAutomaton(
+        m.name,
+        m.variables,
+        m.locations,
+        (Edge("a", "c", None, parse_condition("x >= 0.5"), {}, -1, "forced"), *m.edges),
+        "a",
+        {"x": 0.0},
+    )
     assert simulate(first, **OPTS).jumps[0].target == "c"
 
 
@@ -76,8 +87,14 @@ def urgent_chain(with_exit: bool) -> HybridAutomaton:
     edges = [edge_from_text("a", "u", None, "x >= 1", {"x": "10"})]
     if with_exit:
         edges.append(Edge("u", "b", None, parse_condition("x >= 5"), {}, 0, "forced"))
-    return HybridAutomaton("u", ("x",), (location_from_text("a", {"x": "1"}), u,
-                                         location_from_text("b", {"x": "-1"})), tuple(edges), "a", {"x": 0.0})
+    return HybridAutomaton(
+        "u",
+        ("x",),
+        (location_from_text("a", {"x": "1"}), u, location_from_text("b", {"x": "-1"})),
+        tuple(edges),
+        "a",
+        {"x": 0.0},
+    )
 
 
 def test_urgent_location_lets_no_time_pass() -> None:
@@ -109,5 +126,7 @@ def test_spec_keys(tmp_path: Path) -> None:
     assert loaded.options.transitions == "forced"
     assert loaded.automaton.location("b").urgent and loaded.automaton.edges[1].urgency == "urgent"
     traj = simulate(loaded.automaton, loaded.options)
-    assert [(j.t, j.target) for j in traj.jumps] == [(pytest.approx(2.0, abs=1e-9), "b"),
-                                                     (pytest.approx(2.0, abs=1e-9), "c")]
+    assert [(j.t, j.target) for j in traj.jumps] == [
+        (pytest.approx(2.0, abs=1e-9), "b"),
+        (pytest.approx(2.0, abs=1e-9), "c"),
+    ]

@@ -459,5 +459,6 @@ def test_unknown_top_level_key_does_not_hide_other_errors(tmp_path: Path) -> Non
     assert info.value.errors == [
         f"{spec}:6:25: edges[0].target: unknown location 'q9'; known: a",
         f"{spec}:8:1: bogus: unknown key 'bogus'; allowed keys: components, description, edges, initial, "
-        "inputs, labels, locations, name, network, parameters, plugin, signals, simulation, variables, verify",
+        "inputs, labels, locations, name, network, parameters, plugin, signals, simulation, variables, "
+        "verify",
     ]
