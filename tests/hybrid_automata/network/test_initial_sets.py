@@ -10,7 +10,8 @@ import pytest
 from hybrid_automata.errors import InvalidInitialStateError, SpecError
 from hybrid_automata.initial_sets import initial_vary_ranges, sample_initial, verify_data_with_initial_box
 from hybrid_automata.spec import load_spec
-from tests.hybrid_automata.commands.cli_helpers import hybrid
+
+from .cli_inprocess import run
 
 SPEC = """\
 name: two-rooms
@@ -82,25 +83,15 @@ def test_verify_varies_over_the_box_unless_told_otherwise(tmp_path: Path) -> Non
     assert verify_data_with_initial_box(own, m) is own
 
 
-def test_simulate_sample_cli(tmp_path: Path) -> None:
+def test_simulate_sample_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     spec = write(tmp_path)
-    out = tmp_path / "runs.json"
-    result = hybrid(
-        "simulate",
-        str(spec),
-        "--sample",
-        "3",
-        "--seed",
-        "1",
-        "--json",
-        str(out),
-        "--csv",
-        str(tmp_path / "run.csv"),
-    )
-    assert result.returncode == 0, result.stderr
+    out, csv = tmp_path / "runs.json", tmp_path / "run.csv"
+    args = ["simulate", str(spec), "--sample", "3", "--seed", "1", "--json", str(out), "--csv", str(csv)]
+    code, stdout, err = run(capsys, *args)
+    assert code == 0, err
     doc = json.loads(out.read_text())
     assert len(doc["samples"]) == 3
     for i, sample in enumerate(doc["samples"]):
         assert sample["run"]["segments"][0]["location"] == sample["initial_location"]
         assert (tmp_path / f"run_{i}.csv").exists()
-    assert result.stdout.count("sample ") == 3
+    assert stdout.count("sample ") == 3

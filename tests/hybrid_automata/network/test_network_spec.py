@@ -9,18 +9,19 @@ import pytest
 
 from hybrid_automata.errors import SpecError
 from hybrid_automata.spec import load_spec
-from tests.hybrid_automata.commands.cli_helpers import hybrid
+
+from .cli_inprocess import run
 
 TICK = Path(__file__).parent / "data" / "tick_network.yaml"
 
 
-def test_simulate_flatten_and_simulate_again(tmp_path: Path) -> None:
+def test_simulate_flatten_and_simulate_again(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     net_json, flat, flat_json = tmp_path / "net.json", tmp_path / "flat.yaml", tmp_path / "flat.json"
-    assert hybrid("simulate", str(TICK), "--json", str(net_json)).returncode == 0
-    result = hybrid("flatten", str(TICK), "-o", str(flat))
-    assert result.returncode == 0, result.stderr
+    assert run(capsys, "simulate", str(TICK), "--json", str(net_json))[0] == 0
+    code, _, err = run(capsys, "flatten", str(TICK), "-o", str(flat))
+    assert code == 0, err
     assert "components" not in flat.read_text()
-    assert hybrid("simulate", str(flat), "--json", str(flat_json)).returncode == 0
+    assert run(capsys, "simulate", str(flat), "--json", str(flat_json))[0] == 0
     a, b = json.loads(net_json.read_text()), json.loads(flat_json.read_text())
     assert [(j["t"], j["source"], j["target"], j["state_after"]) for j in a["jumps"]] == [
         (j["t"], j["source"], j["target"], j["state_after"]) for j in b["jumps"]
@@ -28,12 +29,12 @@ def test_simulate_flatten_and_simulate_again(tmp_path: Path) -> None:
     assert len(a["jumps"]) == 5
 
 
-def test_diagram_draws_clusters(tmp_path: Path) -> None:
-    result = hybrid("diagram", str(TICK), "-o", "-")
-    assert result.returncode == 0, result.stderr
-    assert result.stdout.count("subgraph cluster_") == 4
+def test_diagram_draws_clusters(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, out_text, err = run(capsys, "diagram", str(TICK), "-o", "-")
+    assert code == 0, err
+    assert out_text.count("subgraph cluster_") == 4
     out = tmp_path / "n.svg"
-    assert hybrid("diagram", str(TICK), "-o", str(out), "--detail", "full").returncode == 0
+    assert run(capsys, "diagram", str(TICK), "-o", str(out), "--detail", "full")[0] == 0
     assert out.read_bytes().lstrip().startswith((b"<?xml", b"<svg"))
 
 
@@ -53,7 +54,8 @@ def write(tmp_path: Path, old: str, new: str) -> Path:
          "components.ticker.locations.run.flow.q: unknown variable 'q'"),
         ("bind: {n: n, tick: tick}}", "bind: {n: n, tick: tick, z: n}}",
          "network.count: instance 'count': binds unknown name 'z'"),
-        ("guard: c >= P, reset: {c: 0}", "guard: c >= = P, reset: {c: 0}", "components.ticker.edges[0].guard:"),
+        ("guard: c >= P, reset: {c: 0}", "guard: c >= = P, reset: {c: 0}",
+         "components.ticker.edges[0].guard:"),
         ("constants: {P: 1.0}", "constants: {}",
          "network.clock: instance 'clock': parameter 'P' of component 'ticker' has no value"),
     ],

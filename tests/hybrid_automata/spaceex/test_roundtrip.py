@@ -14,6 +14,7 @@ from hybrid_automata.spaceex.exporter import ExportError, export_cfg, export_xml
 from hybrid_automata.spec import load_spec
 from tests.hybrid_automata.commands.cli_helpers import hybrid
 
+from ..network.cli_inprocess import run
 from .helpers import import_spec
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -50,10 +51,13 @@ def test_export_import_simulates_identically(path: Path, tmp_path: Path) -> None
 
 
 @pytest.mark.parametrize("path", PLUGIN, ids=[p.stem for p in PLUGIN])
-def test_plugin_specs_are_refused_with_a_reason(path: Path, tmp_path: Path) -> None:
-    result = hybrid("export", "spaceex", str(path), "-o", str(tmp_path / "x.xml"))
-    assert result.returncode == 2
-    assert "plug-in builds this automaton with Python callables" in result.stderr
+def test_plugin_specs_are_refused_with_a_reason(
+    path: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    code, _, err = run(capsys, "export", "spaceex", str(path), "-o", str(tmp_path / "x.xml"))
+    assert code == 2
+    assert "plug-in builds this automaton with Python callables" in err
+    assert not (tmp_path / "x.xml").exists()
 
 
 @pytest.mark.parametrize(
@@ -75,20 +79,25 @@ def test_inexpressible_constructs_are_named(flow: str, invariant: str, message: 
         export_xml(load_spec(spec).automaton)
 
 
-def test_cli_round_trip(tmp_path: Path) -> None:
+def test_cli_round_trip(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     xml, cfg, back = tmp_path / "t.xml", tmp_path / "t.cfg", tmp_path / "t.yaml"
-    result = hybrid("export", "spaceex", "specs/thermostat.yaml", "-o", str(xml), "--cfg", str(cfg))
-    assert result.returncode == 0, result.stderr
-    result = hybrid("import", "spaceex", str(xml), "--cfg", str(cfg), "-o", str(back))
-    assert result.returncode == 0, result.stderr
+    spec = str(ROOT / "specs" / "thermostat.yaml")
+    code, _, err = run(capsys, "export", "spaceex", spec, "-o", str(xml), "--cfg", str(cfg))
+    assert code == 0, err
+    code, _, err = run(capsys, "import", "spaceex", str(xml), "--cfg", str(cfg), "-o", str(back))
+    assert code == 0, err
     flat = tmp_path / "flat.yaml"
-    assert hybrid("flatten", str(back), "-o", str(flat)).returncode == 0
+    assert run(capsys, "flatten", str(back), "-o", str(flat))[0] == 0
     original = load_spec(ROOT / "specs" / "thermostat.yaml")
     a = simulate(original.automaton, original.options)
     loaded = load_spec(flat)
     b = simulate(loaded.automaton, loaded.options)
     assert [j.t for j in b.jumps] == pytest.approx([j.t for j in a.jumps], abs=1e-12)
+
+
+def test_installed_command_reports_file_and_line(tmp_path: Path) -> None:
     bad = tmp_path / "bad.xml"
     bad.write_text("<sspaceex>\n<component id='c'>\n")
     result = hybrid("import", "spaceex", str(bad), "-o", str(tmp_path / "x.yaml"))
     assert result.returncode == 2 and result.stderr.startswith(f"{bad}:3: malformed XML")
+    assert not (tmp_path / "x.yaml").exists()
