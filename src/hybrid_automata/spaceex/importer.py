@@ -19,7 +19,8 @@ Mapping (see ``docs/spaceex.md``):
   ``always: not (FORBIDDEN)`` where ``loc(i) == l`` reads an indicator ``i_in_l`` (1 in that
   location, 0 elsewhere) that the importer adds to the component as an algebraic variable.
 
-A system with a single instance becomes a flat spec (``variables``/``locations``/``edges``).
+The result is always a network spec (``components:``/``network:``); ``hybrid flatten`` turns it
+into a plain one. A one-instance network has the component's own location names.
 """
 
 from __future__ import annotations
@@ -288,8 +289,6 @@ def import_model(model: SxModel, cfg: Cfg | None = None, system: str | None = No
                         f"{value}; only constants may be",
                     )
                 constants[_safe(p)] = float(value)
-            elif value != _safe(p) or imp._kind(inst.base.params[p]) != "const":
-                bind[_safe(p)] = value
             else:
                 bind[_safe(p)] = value
         entry: dict[str, Any] = {"component": _safe(inst.base.id)}
