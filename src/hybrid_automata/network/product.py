@@ -48,7 +48,9 @@ class ProductAutomaton:
         self.initial_state = dict(initial_state if initial_state is not None else network.initial_state)
         missing = [v for v in self.variables if v not in self.initial_state]
         if missing:
-            raise InvalidInitialStateError(f"network {self.name!r}: initial state misses {', '.join(missing)}")
+            raise InvalidInitialStateError(
+                f"network {self.name!r}: initial state misses {', '.join(missing)}"
+            )
         self.edges: list[Edge] = []
         self._outgoing: dict[str, tuple[tuple[int, Edge], ...]] = {}
 
