@@ -6,6 +6,8 @@ import math
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hybrid_automata.errors import ModelError
 from hybrid_automata.network import (
@@ -165,3 +167,42 @@ def test_network_draws_as_clusters() -> None:
     dot = to_dot(network_graph(spec.network), "full")
     assert dot.count("subgraph cluster_") == 4
     assert 'label="clock: ticker"' in dot and '"tank.low" -> "tank.high"' in dot
+
+
+def toggles(periods: list[float]) -> Network:
+    """Independent two-location toggles: instance i flips every periods[i] (a local label)."""
+    toggle = Component(
+        "toggle",
+        ("c",),
+        (ComponentLocation("on", {"c": "1"}, "c <= P"), ComponentLocation("off", {"c": "1"}, "c <= P")),
+        (
+            ComponentEdge("on", "off", "flip", "c >= P", {"c": "0"}),
+            ComponentEdge("off", "on", "flip", "c >= P", {"c": "0"}),
+        ),
+        ("flip",),
+        {"P": None},
+    )
+    comps = tuple(
+        instantiate(Instance(f"s{i}", toggle, {"c": f"c{i}"}, {"P": p})) for i, p in enumerate(periods)
+    )
+    names = tuple(f"c{i}" for i in range(len(periods)))
+    return Network("toggles", comps, names, {}, {c.name: "on" for c in comps}, dict.fromkeys(names, 0.0))
+
+
+def test_only_the_visited_product_locations_are_composed() -> None:
+    periods = [1.1 + 0.2 * i for i in range(8)]  # 2**8 = 256 product locations
+    net = toggles(periods)
+    traj = simulate_network(ProductAutomaton(net), t_end=2.5, **OPTS)
+    visited = {s.location for s in traj.segments}
+    assert len(net._locations) == len(visited) < 2 ** len(periods)
+    expected = sorted(k * p for p in periods for k in (1, 2) if k * p <= 2.5)
+    assert [j.t for j in traj.jumps] == pytest.approx(expected, abs=1e-9)
+
+
+@settings(max_examples=10)
+@given(st.lists(st.floats(0.3, 2.0), min_size=2, max_size=3, unique=True))
+def test_flatten_agrees_with_the_product(periods: list[float]) -> None:
+    net = toggles(periods)
+    a = simulate_network(ProductAutomaton(net), t_end=3.0, **OPTS)
+    b = simulate(flatten(toggles(periods)), t_end=3.0, **OPTS)
+    assert [(j.t, j.source, j.target) for j in a.jumps] == [(j.t, j.source, j.target) for j in b.jumps]
