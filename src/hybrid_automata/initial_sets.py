@@ -9,7 +9,7 @@ by ``tol`` (SpaceEx reads invariants as closed sets).
 from __future__ import annotations
 
 import itertools
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from typing import Any
 
 import numpy as np
@@ -76,9 +76,15 @@ def choose_network_location(product: Any, state: Mapping[str, float], t0: float 
     return _first_holding(product, state, network_locations(product.network), t0, 1e-9, None)
 
 
-def sample_initial(automaton: HybridAutomaton, n: int, seed: int) -> list[tuple[str, dict[str, float]]]:
+def sample_initial(
+    automaton: HybridAutomaton,
+    n: int,
+    seed: int,
+    choose: Callable[[dict[str, float]], str] | None = None,
+) -> list[tuple[str, dict[str, float]]]:
     """``n`` points drawn uniformly from the automaton's initial box (seeded numpy generator),
-    each with its initial location (see :func:`choose_location`)."""
+    each with its initial location: ``choose(state)``, by default :func:`choose_location` over
+    the initial set's candidate locations."""
     iset = automaton.initial_set
     if iset is None or not iset.box:
         raise InvalidInitialStateError(
@@ -91,7 +97,8 @@ def sample_initial(automaton: HybridAutomaton, n: int, seed: int) -> list[tuple[
         state = dict(automaton.initial_state)
         for v, (lo, hi) in iset.box.items():
             state[v] = float(rng.uniform(lo, hi)) if hi > lo else float(lo)
-        out.append((choose_location(automaton, state, iset.locations, compiled=ca), state))
+        location = choose(state) if choose else choose_location(automaton, state, iset.locations, compiled=ca)
+        out.append((location, state))
     return out
 
 

@@ -1,7 +1,8 @@
 """``hybrid simulate SPEC --sample N --seed S``: N runs from points of the initial set.
 
 Points are drawn uniformly from ``initial.box`` (numpy ``default_rng(seed)``); each starts in
-the first candidate location whose invariant holds (see :mod:`hybrid_automata.initial_sets`).
+``initial.location`` when the spec names one, else in the first candidate location whose
+invariant holds at the point (see :mod:`hybrid_automata.initial_sets`).
 Outputs: ``--json PATH`` writes ``{"samples": [{"initial_location", "initial_state", "run"}]}``
 with one entry per sample (``run`` as written by ``--json`` for one run); ``--csv PATH`` and
 ``--plot PATH`` write one file per sample, named ``STEM_<i>SUFFIX`` (i = 0 .. N-1).
@@ -44,11 +45,19 @@ def run_samples(args: argparse.Namespace, spec: Any, options: Any, failed: froze
 
     if args.sample < 1:
         raise SpecError([f"hybrid simulate: --sample must be a positive integer, got {args.sample}"])
+    base = automaton_for_run(spec)
+    choose = None
+    if getattr(spec, "network", None) is not None:
+        from ..network.product import initial_chooser
+
+        choose = initial_chooser(cast(Any, base))
+    elif isinstance((spec.document.get("initial") or {}).get("location"), str):
+        fixed = spec.automaton.initial_location  # the spec names the location: every sample starts there
+        choose = lambda state: fixed  # noqa: E731
     try:
-        points = sample_initial(spec.automaton, args.sample, args.seed)
+        points = sample_initial(spec.automaton, args.sample, args.seed, choose)
     except HybridAutomatonError as exc:
         raise SpecError([f"{spec.path}: initial: {exc}"]) from None
-    base = automaton_for_run(spec)
     runs: list[tuple[str, dict[str, float], Trajectory]] = []
     for location, state in points:
         automaton = base.with_changes(initial_location=location, initial_state=state)

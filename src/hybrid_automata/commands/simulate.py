@@ -143,7 +143,7 @@ def run(args: argparse.Namespace) -> int:
             raise SpecError([f"hybrid simulate: --set: {exc}"]) from None
         overrides[name] = value
     _check_outputs(args, args.spec)
-    spec = load_spec(args.spec, overrides=overrides, t_end=args.t_end)
+    spec = load_spec(args.spec, overrides=overrides, t_end=args.t_end, flatten_network=False)
     plot_vars = _plot_variables(args, spec.automaton) if args.plot else None
     options = spec.options
     if args.method:

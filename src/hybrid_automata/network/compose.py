@@ -71,6 +71,9 @@ class Network:
     initial_set: InitialSet | None = None
     description: str = ""
     metadata: Mapping[str, object] = field(default_factory=dict)
+    #: False when the initial locations were chosen by invariant (no ``initial.location``):
+    #: sampled points then choose theirs the same way.
+    explicit_initial: bool = True
 
     def __post_init__(self) -> None:
         self._locations: dict[ProductKey, Location] = {}

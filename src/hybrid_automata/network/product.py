@@ -9,7 +9,7 @@ the plain automaton of the product locations reachable from the initial ones.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from typing import Any, cast
 
 import numpy as np
@@ -20,7 +20,7 @@ from ..runtime import CompiledAutomaton, CompiledLocation
 from ..trajectory import Trajectory
 from .compose import Network
 
-__all__ = ["ProductAutomaton", "flatten", "simulate_network"]
+__all__ = ["ProductAutomaton", "flatten", "initial_chooser", "initial_stub", "simulate_network"]
 
 
 class ProductAutomaton:
@@ -152,3 +152,40 @@ def flatten(network: Network, *, limit: int = 100_000) -> HybridAutomaton:
         metadata={**network.metadata, "network": [c.name for c in network.components]},
         initial_set=InitialSet(initial_set.box, initial_set.locations) if initial_set else None,
     )
+
+
+def initial_stub(network: Network) -> HybridAutomaton:
+    """A plain automaton with only the network's initial product location and no edges: its
+    names, initial condition and initial box, without composing the product (for commands that
+    simulate on the fly and only need those)."""
+    product = ProductAutomaton(network)
+    loc = network.location(network.initial_key())
+    iset = network.initial_set
+    return HybridAutomaton(
+        name=network.name,
+        variables=product.variables,
+        locations=(loc,),
+        edges=(),
+        initial_location=product.initial_location,
+        initial_state=product.initial_state,
+        labels=network.labels,
+        parameters=network.parameters,
+        description=network.description,
+        metadata={**network.metadata, "network": [c.name for c in network.components]},
+        initial_set=InitialSet(iset.box, ()) if iset else None,
+    )
+
+
+def initial_chooser(product: ProductAutomaton) -> Callable[[dict[str, float]], str]:
+    """The initial product location of a sampled point: the spec's when it names one, else the
+    first candidate (``initial.locations``, else every product location) whose invariant holds."""
+    from ..initial_sets import choose_location, choose_network_location
+
+    network = product.network
+    if network.explicit_initial:
+        fixed = product.initial_location
+        return lambda state: fixed
+    candidates = network.initial_set.locations if network.initial_set else ()
+    if candidates:
+        return lambda state: choose_location(product, state, candidates)
+    return lambda state: choose_network_location(product, state)

@@ -41,6 +41,7 @@ from ..model import (
     Signal,
 )
 from ..network import Network, flatten
+from ..network.product import initial_stub
 from ..plugins import PluginContext, SpecPlugin, load_plugin
 from ..simulate import SimulationOptions
 from .overrides import apply_overrides
@@ -67,7 +68,8 @@ class LoadedSpec:
     source: SourceMap
     overridden: dict[Path, str] = field(default_factory=dict)
     #: For a network spec (``components:``/``network:``): the network; ``automaton`` is then
-    #: its flattened reachable product, and ``hybrid simulate`` composes it on the fly.
+    #: its flattened reachable product (or, loaded with ``flatten_network=False``, only the
+    #: initial product location), and ``hybrid simulate`` composes it on the fly.
     network: Network | None = None
 
     def locate(self, path: Path) -> tuple[int, int]:
@@ -472,12 +474,14 @@ def build_automaton(
     return _Builder(doc, errors, broken or set()).build()
 
 
-def _check_initial(automaton: HybridAutomaton, options: SimulationOptions, errors: _Collector) -> None:
-    """The initial state must satisfy the initial location's invariant, unless an edge leaves at once."""
+def _check_initial(automaton: Any, options: SimulationOptions, errors: _Collector) -> None:
+    """The initial state must satisfy the initial location's invariant, unless an edge leaves at once.
+    ``automaton`` is a :class:`HybridAutomaton` or a network's on-the-fly product."""
     from ..runtime import CompiledAutomaton
 
     try:
-        ca = CompiledAutomaton(automaton)
+        lazy = getattr(automaton, "compile_for_simulation", None)
+        ca = lazy() if lazy is not None else CompiledAutomaton(automaton)
         y = automaton.state_vector(automaton.initial_state)
         loc = automaton.location(automaton.initial_location)
         if ca.holds(loc.name, loc.invariant, options.t0, y, tol=options.event_tol):
@@ -548,12 +552,17 @@ def load_spec(
     path: str | os.PathLike[str],
     overrides: Mapping[str, Any] | None = None,
     t_end: float | None = None,
+    *,
+    flatten_network: bool = True,
 ) -> LoadedSpec:
     """Load, validate and build the spec file at ``path``.
 
     ``overrides`` maps ``--set`` names to values (text is read as YAML, see
     :mod:`.overrides`); ``t_end`` replaces ``simulation.t_end``. Raises
     :class:`~hybrid_automata.errors.SpecError` listing every problem found.
+    For a network spec, ``automaton`` is the flattened reachable product; with
+    ``flatten_network=False`` it is only the initial product location (see
+    :func:`~hybrid_automata.network.product.initial_stub`): simulate ``network`` on the fly.
     """
     filename = os.fspath(path)
     try:
@@ -608,7 +617,7 @@ def load_spec(
         errors.raise_if_any()
         assert network is not None
         try:
-            automaton = flatten(network)
+            automaton = flatten(network) if flatten_network else initial_stub(network)
         except HybridAutomatonError as exc:
             errors.add(("network",), str(exc))
     if automaton is None:
@@ -625,7 +634,12 @@ def load_spec(
         errors.raise_if_any()
         raise  # pragma: no cover
     if plugin is None:
-        _check_initial(automaton, options, errors)
+        if network is not None and not flatten_network:
+            from ..network import ProductAutomaton
+
+            _check_initial(ProductAutomaton(network), options, errors)
+        else:
+            _check_initial(automaton, options, errors)
         errors.raise_if_any()
     return LoadedSpec(
         path=filename,

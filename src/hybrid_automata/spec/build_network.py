@@ -190,6 +190,7 @@ def build_network(doc: SpecDocument, errors: Any) -> Network | None:
                 else choose_network_location(product, state)
             )
             network.initial_locations = dict(zip(names, network.key_of(chosen), strict=True))
+            network.explicit_initial = False
         missing = [v for v in variables if v not in state]
         if missing:
             errors.add(("initial", "state"), f"initial state misses variable(s) {', '.join(missing)}")

@@ -95,3 +95,67 @@ def test_simulate_sample_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str])
         assert sample["run"]["segments"][0]["location"] == sample["initial_location"]
         assert (tmp_path / f"run_{i}.csv").exists()
     assert stdout.count("sample ") == 3
+
+
+NETWORK = """\
+name: rooms-net
+variables: [x, c]
+components:
+  room:
+    variables: [x]
+    locations:
+      cold: {flow: {x: 1}, invariant: x <= 0}
+      warm: {flow: {x: -1}, invariant: x >= 0}
+    edges:
+      - {source: cold, target: warm, guard: x >= 0}
+      - {source: warm, target: cold, guard: x <= 0}
+  clock:
+    variables: [c]
+    locations: {run: {flow: {c: 1}}}
+network:
+  r: {component: room, bind: {x: x}}
+  k: {component: clock, bind: {c: c}}
+initial:
+  state: {c: 0}
+  box: {x: [-1.0, 3.0]}
+simulation: {t_end: 1}
+"""
+
+
+def test_network_simulate_loads_only_the_initial_location(tmp_path: Path) -> None:
+    path = write(tmp_path, NETWORK)
+    stub = load_spec(path, flatten_network=False)
+    assert [loc.name for loc in stub.automaton.locations] == ["warm"]  # x = 1 at the centre
+    assert [loc.name for loc in load_spec(path).automaton.locations] == ["warm", "cold"]
+
+
+def test_network_samples_choose_their_location(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "runs.json"
+    code, _, err = run(
+        capsys, "simulate", str(write(tmp_path, NETWORK)), "--sample", "12", "--json", f"{out}"
+    )
+    assert code == 0, err
+    samples = json.loads(out.read_text())["samples"]
+    for s in samples:
+        assert s["initial_location"] == ("cold" if s["initial_state"]["x"] <= 0 else "warm")
+    assert {s["initial_location"] for s in samples} == {"cold", "warm"}
+    explicit = NETWORK.replace("  state: {c: 0}", "  location: {r: warm}\n  state: {c: 0}")
+    code, _, err = run(
+        capsys, "simulate", f"{write(tmp_path, explicit)}", "--sample", "12", "--json", f"{out}"
+    )
+    assert code == 0, err
+    assert {s["initial_location"] for s in json.loads(out.read_text())["samples"]} == {"warm"}
+
+
+def test_a_named_location_is_where_every_sample_starts(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    spec = write(tmp_path, SPEC.replace("  state: {y: 3}", "  location: warm\n  state: {y: 3}"))
+    out = tmp_path / "runs.json"
+    assert run(capsys, "simulate", str(spec), "--sample", "8", "--json", str(out))[0] == 0
+    samples = json.loads(out.read_text())["samples"]
+    assert {s["initial_location"] for s in samples} == {"warm"}
+    assert min(s["initial_state"]["x"] for s in samples) < 0  # some start outside warm's invariant...
+    for s in samples:  # ...and leave it at once through the enabled edge warm -> cold
+        if s["initial_state"]["x"] < 0:
+            assert s["run"]["jumps"][0]["t"] == 0.0 and s["run"]["jumps"][0]["target"] == "cold"
