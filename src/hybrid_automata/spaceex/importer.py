@@ -246,7 +246,7 @@ class _Importer:
     def _check_names(self, texts: Any, known: set[str], line: int, where: str) -> None:
         for text in texts:
             for name in re.findall(r"[A-Za-z_][A-Za-z0-9_]*", str(text)):
-                if name in ("and", "or", "not", "true", "false", "pi", "t") or name in FUNCTIONS:
+                if name in ("and", "or", "not", "true", "false") or name in FUNCTIONS:
                     continue
                 if name not in known:
                     raise self.model.error(line, f"{where}: {name!r} is not a param of the component")
