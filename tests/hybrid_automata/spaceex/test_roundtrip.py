@@ -15,7 +15,7 @@ from hybrid_automata.spec import load_spec
 from tests.hybrid_automata.commands.cli_helpers import hybrid
 
 from ..network.cli_inprocess import run
-from .helpers import import_spec
+from .helpers import DATA, import_spec
 
 ROOT = Path(__file__).resolve().parents[3]
 SPECS = sorted((ROOT / "specs").glob("*.yaml"))
@@ -101,3 +101,17 @@ def test_installed_command_reports_file_and_line(tmp_path: Path) -> None:
     result = hybrid("import", "spaceex", str(bad), "-o", str(tmp_path / "x.yaml"))
     assert result.returncode == 2 and result.stderr.startswith(f"{bad}:3: malformed XML")
     assert not (tmp_path / "x.yaml").exists()
+
+
+def test_urgent_locations_and_forced_edges_survive_the_round_trip(tmp_path: Path) -> None:
+    spec, _ = import_spec(DATA / "urgent_step.xml", DATA / "urgent_step.cfg", tmp_path)
+    flat = spec.automaton
+    xml, cfg = tmp_path / "again.xml", tmp_path / "again.cfg"
+    xml.write_text(export_xml(flat, spec.options))
+    cfg.write_text(export_cfg(flat, spec.options))
+    assert "<flow>false</flow>" in xml.read_text() and "asap" not in xml.read_text()
+    again, _ = import_spec(xml, cfg, tmp_path)
+    a = simulate(flat, spec.options)
+    b = simulate(again.automaton, again.options)
+    assert [(j.t, j.source, j.target) for j in a.jumps] == [(j.t, j.source, j.target) for j in b.jumps]
+    assert a.jumps[0].t == pytest.approx(1.0, abs=1e-9)  # still forced by the invariant
