@@ -9,13 +9,14 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 
 from hybrid_automata.errors import InvalidOptionError, ModelError
 from hybrid_automata.expressions import parse_condition
-from hybrid_automata.model import Edge, HybridAutomaton, Location, edge_from_text, location_from_text
+from hybrid_automata.model import Edge, HybridAutomaton, edge_from_text, location_from_text
 from hybrid_automata.simulate import simulate
 from hybrid_automata.spec import load_spec
 
@@ -83,7 +84,7 @@ def test_forced_edge_with_a_false_guard_at_the_boundary_blocks() -> None:
 
 def urgent_chain(with_exit: bool) -> HybridAutomaton:
     """a (x' = 1) -> u at x >= 1 with x := 10; u is urgent; u -> b (forced) if with_exit."""
-    u = Location("u", {"x": location_from_text("u", {"x": "1"}).flow["x"]}, urgent=True)
+    u = replace(location_from_text("u", {"x": "1"}), urgent=True)
     edges = [edge_from_text("a", "u", None, "x >= 1", {"x": "10"})]
     if with_exit:
         edges.append(Edge("u", "b", None, parse_condition("x >= 5"), {}, 0, "forced"))
