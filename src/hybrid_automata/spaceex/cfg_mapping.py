@@ -28,6 +28,16 @@ def parse_initially_or_fail(cfg: Cfg | None) -> Any:
         raise cfg.error("initially", f"unsupported: {exc}") from None
 
 
+def instance_path(imp: Importer, name: str) -> str | None:
+    """The instance a cfg's ``loc(NAME)`` names; ``loc()`` names the only instance with more
+    than one location (or the only instance)."""
+    if name.strip():
+        path = safe_name(name)
+        return path if any(i.path == path for i in imp.instances) else None
+    several = [i.path for i in imp.instances if len(i.base.locations) > 1] or [i.path for i in imp.instances]
+    return several[0] if len(several) == 1 else None
+
+
 def resolve(imp: Importer, name: str) -> str | None:
     """A cfg name -> network name: exact, dotted path, or a unique local leaf name."""
     safe = safe_name(name)
@@ -74,7 +84,7 @@ def initial_section(
     if ic is not None and ic.locations:
         locs: dict[str, str] = {}
         for inst, loc in ic.locations.items():
-            path = safe_name(inst)
+            path = instance_path(imp, inst) or safe_name(inst)
             if path not in instances:
                 raise imp.cfg_error(
                     "initially",
@@ -110,9 +120,10 @@ def forbidden_property(imp: Importer, text: str) -> tuple[str, dict[str, set[str
     paths = {i.path for i in imp.instances}
 
     def loc_atom(m: re.Match[str]) -> str:
-        inst, loc = safe_name(m.group(1)), safe_name(m.group(2))
-        if inst not in paths:
-            raise imp.cfg_error("forbidden", f"loc({m.group(1)}): unknown instance")
+        found, loc = instance_path(imp, m.group(1)), safe_name(m.group(2))
+        if found is None or found not in paths:
+            raise imp.cfg_error("forbidden", f"loc({m.group(1)}): unknown or ambiguous instance")
+        inst = found
         indicators.setdefault(inst, set()).add(loc)
         return f"{inst}_in_{loc} >= 0.5"
 

@@ -9,7 +9,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from ..expressions import FUNCTIONS, RESERVED
+from ..errors import HybridAutomatonError
+from ..expressions import FUNCTIONS, RESERVED, parse_expression
 from .cfg import Cfg
 from .syntax import UnsupportedError, parse_assignment, parse_flow, translate_condition
 from .xml_reader import SpaceExError, SxBase, SxModel, SxNetwork
@@ -30,10 +31,16 @@ def safe_name(name: str) -> str:
 
 
 def _number(text: str) -> float | None:
+    """The value of a constant map (a number, or an expression of numbers such as ``-1/3``)."""
     try:
         value = float(text)
     except ValueError:
-        return None
+        if not re.fullmatch(r"[0-9eE.+\-*/^() ]+", text):
+            return None
+        try:
+            value = float(parse_expression(text.replace("^", "**"), known=[]).sym.evalf())
+        except (HybridAutomatonError, TypeError, ValueError):
+            return None
     return value if math.isfinite(value) else None
 
 

@@ -128,3 +128,20 @@ def test_unvalued_constant_is_reported() -> None:
     ).format(flow="x' == k", target="1", assignment="x := 0")
     with pytest.raises(SpecError, match="constant 'k' of the system has no value"):
         import_model(parse_model(data.encode(), "m.xml"), parse_cfg('initially = "x == 0"\n', "m.cfg"))
+
+
+def test_empty_loc_and_constant_expressions_in_maps() -> None:
+    model = parse_model((DATA / "urgent_step.xml").read_bytes(), "u.xml")
+    cfg = parse_cfg('initially = "x==0 & loc()==rise"\nforbidden = "loc()==fall & x >= 3"\n', "u.cfg")
+    doc = import_model(model, cfg).document
+    assert doc["initial"]["location"] == {"step": "rise"}
+    assert doc["verify"]["properties"][0]["always"] == "not (step_in_fall >= 0.5 and x >= 3)"
+    data = (
+        (DATA / "ticking_tanks.xml")
+        .read_text()
+        .replace('<map key="rate">0.5</map>', '<map key="rate">-1/4^1</map>')
+    )
+    tanks = import_model(
+        parse_model(data.encode(), "t.xml"), parse_cfg((DATA / "ticking_tanks.cfg").read_text())
+    )
+    assert tanks.document["network"]["b"]["constants"] == {"rate": -0.25}
