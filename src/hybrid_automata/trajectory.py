@@ -25,6 +25,7 @@ from .io import atomic_write_text, json_safe
 
 __all__ = [
     "CAUSES",
+    "CAUSE_HINTS",
     "Jump",
     "Segment",
     "Termination",
@@ -34,7 +35,30 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 #: Every termination cause a run can end with.
-CAUSES: tuple[str, ...] = ("t_end", "zeno", "blocked", "max_jumps", "solver_failure", "non_finite")
+CAUSES: tuple[str, ...] = (
+    "t_end",
+    "zeno",
+    "blocked",
+    "max_jumps",
+    "solver_failure",
+    "non_finite",
+    "memory_limit",
+)
+
+
+#: What usually helps, per termination cause other than ``t_end`` (one line each).
+CAUSE_HINTS: dict[str, str] = {
+    "zeno": "jumps accumulate: check the resets (e.g. a restitution below 1 ends in Zeno), or widen "
+    "simulation.zeno (jumps, window) if the jumps are intended",
+    "blocked": "the invariant is left with no enabled edge: check the guards at that point and that the "
+    "target invariant holds after the reset (simulation.target_invariant: ignore skips that check)",
+    "max_jumps": "raise simulation.max_jumps, or check for a cycle of jumps that never ends",
+    "solver_failure": "tighten or loosen rtol/atol, set max_step, try another method (e.g. Radau for stiff "
+    "flows), or raise simulation.event_tol if an event keeps stopping the solver",
+    "non_finite": "the state, a derivative or a condition became infinite or undefined: check divisions, "
+    "logarithms and roots in the model near that time",
+    "memory_limit": "raise simulation.max_memory_mb, shorten t_end, or record less",
+}
 
 
 @dataclass(frozen=True)
@@ -45,6 +69,11 @@ class Termination:
     t: float
     location: str
     message: str
+
+    @property
+    def hint(self) -> str:
+        """What usually helps for this cause (empty for ``t_end``)."""
+        return CAUSE_HINTS.get(self.cause, "")
 
     def to_dict(self) -> dict[str, Any]:
         return {"cause": self.cause, "t": self.t, "location": self.location, "message": self.message}

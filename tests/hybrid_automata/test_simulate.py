@@ -172,16 +172,24 @@ def test_boundary_guard_that_genuinely_holds_fires_at_once() -> None:
     assert len(tr.jumps) == 10 and all(jp.t == tr.jumps[0].t for jp in tr.jumps)
 
 
-def test_guard_on_its_boundary_at_t0_moving_away_does_not_fire() -> None:
+def test_closed_guard_on_its_boundary_at_t0_fires_even_when_moving_away() -> None:
+    # Non-strict atoms are closed: x >= 0 holds at x = 0 whatever the flow does next.
     m = one_var("t0", (L("a", {"x": "-1"}), L("b", {"x": "0"})), (E("a", "b", None, "x >= 0"),))
+    tr = simulate(m, t_end=1.0)
+    assert [(jp.t, jp.target) for jp in tr.jumps] == [(0.0, "b")]
+
+
+def test_strict_guard_on_its_boundary_at_t0_moving_away_does_not_fire() -> None:
+    # Strict atoms hold when they hold just after: x > 0 at x = 0 with x decreasing does not.
+    m = one_var("t0", (L("a", {"x": "-1"}), L("b", {"x": "0"})), (E("a", "b", None, "x > 0"),))
     tr = simulate(m, t_end=1.0)
     assert tr.jumps == [] and tr.termination.cause == "t_end"
 
 
-def test_rearmed_guard_fires_when_it_comes_back() -> None:
-    # x starts on the boundary of x <= 0 moving to the false side... then returns: the guard
-    # must fire at the return crossing (t = 2), not at t0.
-    m = one_var("rearm", (L("a", {"x": "1 - t"}), L("b", {"x": "0"})), (E("a", "b", None, "x <= 0"),))
+def test_strict_guard_fires_when_it_comes_back() -> None:
+    # x starts on the boundary of x < 0 moving to the false side, then returns: the guard
+    # fires at the return crossing (t = 2), not at t0.
+    m = one_var("rearm", (L("a", {"x": "1 - t"}), L("b", {"x": "0"})), (E("a", "b", None, "x < 0"),))
     tr = simulate(m, t_end=5.0, rtol=1e-10, atol=1e-12)
     (jp,) = tr.jumps
     assert jp.t == pytest.approx(2.0, abs=1e-9)
@@ -335,7 +343,15 @@ def test_solver_failure_implicit_equation_without_solution() -> None:
 
 
 def test_every_cause_is_listed() -> None:
-    assert set(CAUSES) == {"t_end", "zeno", "blocked", "max_jumps", "solver_failure", "non_finite"}
+    assert set(CAUSES) == {
+        "t_end",
+        "zeno",
+        "blocked",
+        "max_jumps",
+        "solver_failure",
+        "non_finite",
+        "memory_limit",
+    }
 
 
 # -- activities beyond ODEs ---------------------------------------------------------------

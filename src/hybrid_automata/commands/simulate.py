@@ -24,7 +24,7 @@ from ..trajectory import Trajectory
 __all__ = ["FAILED_CAUSES", "register", "run", "summary"]
 
 #: Termination causes that make ``hybrid simulate`` exit with 1.
-FAILED_CAUSES = frozenset({"blocked", "solver_failure", "non_finite"})
+FAILED_CAUSES = frozenset({"blocked", "solver_failure", "non_finite", "memory_limit"})
 
 
 def _plot_variables(args: argparse.Namespace, automaton: HybridAutomaton) -> list[str] | None:
@@ -85,11 +85,12 @@ def summary(traj: Trajectory) -> str:
     """A short human-readable summary of a run."""
     term = traj.termination
     state = ", ".join(f"{k} = {v:.6g}" for k, v in traj.final_state.items())
+    hint = f"\n  hint: {term.hint}" if term.hint else ""
     return (
         f"{traj.automaton}: {term.cause} at t = {term.t:.9g} in {term.location!r} "
         f"after {len(traj.jumps)} jump(s)\n"
         f"  {term.message}\n"
-        f"  final state: {state}"
+        f"  final state: {state}{hint}"
     )
 
 

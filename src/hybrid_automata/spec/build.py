@@ -406,6 +406,8 @@ def build_options(sim: SimulationSpec, t_end: float | None = None) -> Simulation
         zeno_window=sim.zeno.window,
         event_tol=sim.event_tol,
         euler_dt=sim.euler_dt,
+        target_invariant=sim.target_invariant,
+        max_memory_mb=sim.max_memory_mb,
     )
 
 

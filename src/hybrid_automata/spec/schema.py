@@ -143,8 +143,17 @@ class SimulationSpec(_Strict):
     )
     max_jumps: Annotated[int, Field(strict=True, ge=1)] = 10_000
     zeno: ZenoSpec = Field(default_factory=lambda: ZenoSpec())
-    event_tol: PositiveNumber = 1e-9
+    event_tol: PositiveNumber = Field(
+        default=1e-9, description="relative boundary band: |s| <= event_tol * (1 + scale of s)"
+    )
     euler_dt: PositiveNumber = 2e-3
+    target_invariant: Literal["check", "ignore"] = Field(
+        default="check",
+        description="check: an edge is enabled only if the target invariant holds after the reset",
+    )
+    max_memory_mb: PositiveNumber = Field(
+        default=512.0, description="stop with cause memory_limit when the recorded trajectory passes this"
+    )
 
 
 class SpecDocument(_Strict):

@@ -74,11 +74,12 @@ def test_choices_are_sampled() -> None:
 
 def test_blocked_runs_and_failed_builds_are_counterexamples() -> None:
     b = AutomatonBuilder(bouncing_ball(), OPTIONS)
-    # a ball starting below the floor at rest bounces forever at t = 0 (a zero-time cycle)
+    # a ball starting below the floor violates its invariant: the bounce is not taken (its
+    # target invariant fails at the reset state) and the run is blocked at t = 0
     res = search_property(prop(termination=["t_end"]), b, (Varied("initial", "x", Range(-1.0, -0.5)),),
                           examples=3, seed=0)
     assert not res.holds and res.counterexample is not None
-    assert res.counterexample.violation.t == 0.0 and "'zeno'" in res.counterexample.violation.message
+    assert res.counterexample.violation.t == 0.0 and "'blocked'" in res.counterexample.violation.message
     # an automaton built in Python has no document paths to vary: the run cannot be built
     res = search_property(prop(max_jumps=100), b, (Varied("plugin", "robot.q2", Range(0.0, 1.0)),),
                           examples=3, seed=0)

@@ -1,0 +1,97 @@
+"""Crossings hidden inside one solver step: a scan of the dense output.
+
+``solve_ivp`` looks for sign changes of the event functions between its steps' end points,
+so two crossings inside one step (an even number of sign changes) are invisible to it. After
+each ``solve_ivp`` call the dense output is sampled at ``dense_checks + 1`` equally spaced
+points of every accepted step, all event functions are evaluated on that grid, and the
+earliest sign change in an event's direction before the solver's own stop is located by
+Brent's method on the dense output.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import scipy.optimize
+
+from .events import SegmentEvent
+
+__all__ = ["first_hidden_crossing"]
+
+
+def _sign_changes(g: np.ndarray, direction: float) -> np.ndarray:
+    """Indices ``i`` where ``g`` changes sign between samples ``i`` and ``i + 1``."""
+    a, b = g[:-1], g[1:]
+    if direction > 0:
+        hit = (a < 0) & (b >= 0)
+    elif direction < 0:
+        hit = (a > 0) & (b <= 0)
+    else:
+        hit = a * b < 0
+    return np.flatnonzero(hit)
+
+
+def first_hidden_crossing(
+    sol: Any,
+    events: Sequence[SegmentEvent],
+    t0: float,
+    t_stop: float,
+    dense_checks: int,
+) -> tuple[float, SegmentEvent] | None:
+    """The earliest crossing before ``t_stop`` that the solver's step-end test missed.
+
+    A sign change whose left sample is ``t0`` with the value within the event's start band
+    (``event.band0``) is the start, not a crossing. Returns ``(time, event)`` or ``None``.
+    """
+    if not events or sol.sol is None or len(sol.t) < 2:
+        return None
+    ts = np.asarray(sol.t, dtype=float)
+    steps = [(a, b) for a, b in itertools.pairwise(ts) if b > a]
+    if not steps:
+        return None
+    k = dense_checks
+    grid = np.unique(np.concatenate([np.linspace(a, b, k + 1) for a, b in steps]))
+    states = np.asarray(sol.sol(grid), dtype=float)
+    if not np.all(np.isfinite(states)):
+        return None  # the caller's finiteness checks report it
+    best: tuple[float, SegmentEvent] | None = None
+    for ev in events:
+        g = ev.on_grid(grid, states)
+        if not np.all(np.isfinite(g)):
+            continue
+        for i in _sign_changes(g, ev.direction):
+            lo, hi = float(grid[i]), float(grid[i + 1])
+            if best is not None and lo >= best[0]:
+                break
+            if lo <= t0 and abs(g[i]) <= ev.band0:
+                continue
+            root = _locate(ev, sol, lo, hi)
+            if root is None:
+                continue
+            if root < t_stop - 1e-12 * max(1.0, abs(t_stop)) and (best is None or root < best[0]):
+                best = (root, ev)
+            break
+    return best
+
+
+def _locate(ev: SegmentEvent, sol: Any, lo: float, hi: float) -> float | None:
+    """Brent's method on the dense output; the endpoint nearest zero when the per-point
+    values (which may differ from the vectorised ones in the last bits) show no sign change."""
+
+    def g(tt: float) -> float:
+        return ev(tt, np.asarray(sol.sol(tt), dtype=float))
+
+    f_lo, f_hi = g(lo), g(hi)
+    if not (math.isfinite(f_lo) and math.isfinite(f_hi)):
+        return None
+    if f_lo * f_hi > 0 or f_lo == 0 or f_hi == 0:
+        return lo if abs(f_lo) < abs(f_hi) else hi
+    try:
+        root = float(scipy.optimize.brentq(g, lo, hi, xtol=1e-14, rtol=4 * np.finfo(float).eps))
+    except (ValueError, RuntimeError):  # a non-finite value inside the bracket
+        return None
+    return root if math.isfinite(root) else None

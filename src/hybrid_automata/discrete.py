@@ -1,0 +1,158 @@
+"""The discrete semantics of one run: truth of atoms at an instant, enabled edges (guard and
+target invariant), spent surfaces, and the run's typed stops (see docs/semantics.md)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from .boundary import AtomScales, PointView, surface_key
+from .errors import HybridAutomatonError
+from .events import SlotValues
+from .expressions import condition_atoms, evaluate_condition
+from .model import FloatArray, HybridAutomaton
+from .options import SimulationOptions
+from .runtime import CompiledAutomaton, CompiledLocation
+
+__all__ = ["DiscretePhase", "RunStop"]
+
+#: Euler: an invariant violated by a jump's overshoot is tolerated while the flow brings it
+#: back within this many steps (see :meth:`DiscretePhase.euler_reenters`).
+EULER_REENTRY_STEPS = 10
+
+
+class RunStop(Exception):
+    """Raised from inside the integrator to end the run with a cause."""
+
+    def __init__(self, cause: str, t: float, message: str) -> None:
+        super().__init__(message)
+        self.cause = cause
+        self.t = float(t)
+        self.message = message
+
+
+
+class DiscretePhase:
+    """Truth at an instant for one run of ``automaton``.
+
+    ``rhs(loc, t, y)`` is the run's flow (counted, with typed failures); ``spent`` holds the
+    surfaces that jumps at the current instant relied on (the runner clears it when time
+    advances).
+    """
+
+    def __init__(
+        self,
+        automaton: HybridAutomaton,
+        compiled: CompiledAutomaton,
+        options: SimulationOptions,
+        rhs: Callable[[CompiledLocation, float, FloatArray], FloatArray],
+    ) -> None:
+        self.m = automaton
+        self.ca = compiled
+        self.opt = options
+        self.rhs = rhs
+        self.scales = AtomScales(dict(automaton.parameters))
+        self.spent: set[str] = set()
+        self._slots: dict[str, SlotValues] = {}
+
+    def view(
+        self, loc: CompiledLocation, t: float, y: FloatArray, spent: set[str] | None = None
+    ) -> PointView:
+        return PointView(
+            loc,
+            t,
+            y,
+            event_tol=self.opt.event_tol,
+            scales=self.scales,
+            rhs=self.rhs,
+            spent=frozenset(spent) if spent else frozenset(),
+        )
+
+    def slots(self, loc: CompiledLocation) -> SlotValues:
+        """Resting-aware values of all atoms of ``loc`` (its guards and invariant)."""
+        sv = self._slots.get(loc.name)
+        if sv is None:
+            atoms = [a for _, e in loc.edges for a in condition_atoms(e.guard)] + list(loc.invariant_atoms)
+
+            def probe(t: float, y: FloatArray, loc: CompiledLocation = loc) -> PointView:
+                return self.view(loc, t, y)
+
+            sv = SlotValues(atoms, probe)
+            self._slots[loc.name] = sv
+        return sv
+
+    def reset(self, idx: int, t: float, y: FloatArray) -> FloatArray:
+        edge = self.m.edges[idx]
+        try:
+            y_new = self.ca.apply_reset(idx, t, y)
+        except HybridAutomatonError as exc:
+            raise RunStop(
+                "solver_failure", t, f"edge {idx} ({edge.source} -> {edge.target}): reset failed: {exc}"
+            ) from None
+        except (ArithmeticError, ValueError, TypeError) as exc:
+            raise RunStop(
+                "non_finite", t, f"edge {idx} ({edge.source} -> {edge.target}): reset is undefined: {exc}"
+            ) from None
+        if not np.all(np.isfinite(y_new)):
+            raise RunStop(
+                "non_finite", t, f"edge {idx} ({edge.source} -> {edge.target}): reset gave a non-finite state"
+            )
+        return y_new
+
+    def enabled_edge(self, loc: CompiledLocation, t: float, y: FloatArray) -> tuple[int, FloatArray] | None:
+        """The edge that fires at ``(t, y)`` and the state after its reset, or ``None``.
+
+        Spends the surfaces the jump relies on: the guard's atoms on their boundary, and the
+        target invariant's atoms on their boundary that the target's flow moves into.
+        """
+        view = self.view(loc, t, y, self.spent)
+        for idx, edge in loc.edges:
+            if not evaluate_condition(edge.guard, view.holds_now):
+                continue
+            y_new = self.reset(idx, t, y)
+            target = self.ca.locations[edge.target]
+            tview = self.view(target, t, y_new, self.spent)
+            if (
+                self.opt.target_invariant == "check"
+                and not evaluate_condition(target.invariant, tview.holds_now)
+                and not self.euler_reenters(target, t, y_new)
+            ):
+                continue
+            spent = {surface_key(a) for a in condition_atoms(edge.guard) if view.on_boundary(a)}
+            spent |= {
+                surface_key(a)
+                for a in target.invariant_atoms
+                if tview.on_boundary(a) and (a.kind in ("eq", "ne") or tview.moving(a) > 0)
+            }
+            self.spent |= spent
+            return idx, y_new
+        return None
+
+    def can_flow(self, loc: CompiledLocation, t: float, y: FloatArray) -> bool:
+        """Whether the invariant holds at ``(t, y)`` and just after along the flow."""
+        return evaluate_condition(loc.invariant, self.view(loc, t, y).holds_after)
+
+    def euler_reenters(self, loc: CompiledLocation, t: float, y: FloatArray) -> bool:
+        """Euler only: whether the flow from ``(t, y)`` re-enters the invariant soon.
+
+        Euler checks guards once per step, so a jump may leave the state a little past the
+        boundary (e.g. a bouncing ball slightly below the floor, moving up); that is a
+        discretisation artefact, not blocking. A violated atom is tolerated when its signed
+        function increases and, at that rate, returns to zero within
+        ``EULER_REENTRY_STEPS`` steps.
+        """
+        if self.opt.method != "Euler" or t >= self.opt.t_end:
+            return False
+        view = self.view(loc, t, y)
+
+        def recovering(atom: Any) -> bool:
+            if view.holds_after(atom):
+                return True
+            if atom.kind not in ("ge", "gt"):
+                return False
+            rate = view.slope(atom)
+            return rate > 0 and -view.value(atom) <= EULER_REENTRY_STEPS * self.opt.euler_dt * rate
+
+        return evaluate_condition(loc.invariant, recovering)

@@ -1,0 +1,245 @@
+"""Event functions of one flow segment: one per outgoing edge, one for the invariant.
+
+The solver stops only where a crossing can change an edge's enabledness or the invariant.
+Each condition in negation normal form gets a *robustness* function ``rho`` built from its
+atoms' signed values: an atom ``s >= 0`` / ``s > 0`` contributes ``s``, a conjunction the
+minimum, a disjunction the maximum. ``rho`` is continuous and crosses zero upward exactly
+when the condition becomes true, so a conjunction is one event: the bouncing ball's guard
+``x <= 0 and v < 0`` is ``min(-x, -v)``, which does not cross zero at the apex (where only
+``-v`` does).
+
+* An edge's event is ``min(rho_guard, rho_target_invariant(reset(y)))`` when the target's
+  invariant does not clearly hold at the reset state at the segment's start (the edge is
+  enabled only if it holds, see ``target_invariant``), else ``rho_guard``; direction +1.
+* The invariant's event is ``rho_invariant``, direction -1 (it becomes false).
+* ``==`` atoms are surfaces: off their boundary at the start they cannot be part of a
+  continuous ``rho`` (``-|s|`` only touches zero), so each gets its own crossing event
+  (direction 0) and counts as false (``-inf``) in ``rho``. On their boundary at the start they
+  count as ``band - |s|`` (true while the state rests on the surface). ``!=`` is the mirror.
+* Hysteresis: a function whose start value lies within its band of zero (the run rests on a
+  boundary, or has just crossed one) is offset so that it fires only once it has clearly
+  left that value: ``rho - max(rho0, 0) - band`` for edges, ``rho - min(rho0, 0) + band``
+  for the invariant. An atom that rests on its boundary therefore never stops the solver.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .boundary import PointView
+from .expressions import And, Atom, Condition
+
+__all__ = ["Robustness", "SegmentEvent", "SlotValues", "build_robustness"]
+
+_INF = math.inf
+
+
+class SlotValues:
+    """Distinct signed functions of a location's atoms, evaluated together at a point.
+
+    ``slot(atom)`` gives an atom's index. ``at(t, y)`` returns the *resting-aware* values
+    ``psi``: ``psi = s`` except for a ``>=``/``>`` atom that rests on its boundary
+    (``|s| <= band`` and ``|ds/dt| <= band``), where ``psi = s + band`` (``>=``: true while it
+    rests) or ``s - band`` (``>``: false while it rests). Moving atoms keep their exact
+    crossings; resting ones cannot flicker around zero. Values are memoised for the last
+    point (``solve_ivp`` evaluates every event function at one point in turn). ``raw(t, y)``
+    gives the plain ``s``.
+    """
+
+    def __init__(self, atoms: Sequence[Atom], probe: Callable[[float, np.ndarray], PointView]) -> None:
+        self.atoms: list[Atom] = []
+        self._index: dict[str, int] = {}
+        for atom in atoms:
+            if atom.s.text not in self._index:
+                self._index[atom.s.text] = len(self.atoms)
+                self.atoms.append(atom)
+        self._probe = probe
+        self._last_t: float | None = None
+        self._last_y: bytes = b""
+        self._last: list[float] = []
+        self._last_raw: list[float] = []
+
+    def slot(self, atom: Atom) -> int:
+        return self._index[atom.s.text]
+
+    def _compute(self, t: float, y: np.ndarray) -> None:
+        key = y.tobytes()
+        if t == self._last_t and key == self._last_y:
+            return
+        view = self._probe(t, y)
+        raw = [view.value(a) for a in self.atoms]
+        psi = list(raw)
+        cap = _BAND_CAP * view.event_tol
+        for i, (a, s) in enumerate(zip(self.atoms, raw, strict=True)):
+            if a.kind in ("ge", "gt") and abs(s) <= cap and view.on_boundary(a) and view.moving(a) == 0:
+                psi[i] = s + view.band(a) if a.kind == "ge" else s - view.band(a)
+        self._last_t, self._last_y, self._last, self._last_raw = t, key, psi, raw
+
+    def at(self, t: float, y: np.ndarray) -> list[float]:
+        self._compute(t, y)
+        return self._last
+
+    def raw(self, t: float, y: np.ndarray) -> list[float]:
+        self._compute(t, y)
+        return self._last_raw
+
+    def grid(self, ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
+        """``psi`` at every grid point: shape (n_slots, n_points); ``ys`` is (n_vars, n_points)."""
+        return np.array([self.at(float(t), ys[:, i]) for i, t in enumerate(ts)], dtype=float).T
+
+
+#: No band is wider than this many ``event_tol`` (a cheap pre-test before a band is computed).
+_BAND_CAP = 1e7
+
+
+# A robustness node: ("slot", i), ("band", i, b) -> b - |s_i|, ("absm", i, b) -> |s_i| - b,
+# ("const", c), ("min", children), ("max", children).
+Node = tuple[Any, ...]
+
+
+@dataclass
+class Robustness:
+    """``rho`` of one condition as a tree over slot values, plus the ``==``/``!=`` surfaces
+    (slot indices) that need crossing events of their own."""
+
+    node: Node
+    surfaces: list[int] = field(default_factory=list)
+
+    def scalar(self, v: Sequence[float]) -> float:
+        return _eval_scalar(self.node, v)
+
+    def grid(self, v: np.ndarray) -> np.ndarray:
+        """``rho`` over a grid: ``v`` has shape (n_slots, n_points)."""
+        out = _eval_grid(self.node, v)
+        return np.broadcast_to(np.asarray(out, dtype=float), v.shape[1:]).copy()
+
+    @property
+    def constant(self) -> float | None:
+        return self.node[1] if self.node[0] == "const" else None
+
+
+def build_robustness(cond: Condition, slots: SlotValues, view: PointView) -> Robustness:
+    """The robustness tree of ``cond`` for a segment starting at ``view``'s point."""
+    surfaces: list[int] = []
+
+    def build(c: Condition) -> Node:
+        if isinstance(c, Atom):
+            i = slots.slot(c)
+            if c.kind in ("ge", "gt"):
+                return ("slot", i)
+            if view.on_boundary(c):
+                band = view.band(c)
+                return ("band", i, band) if c.kind == "eq" else ("absm", i, band)
+            if c.kind == "eq":
+                surfaces.append(i)
+                return ("const", -_INF)
+            return ("const", _INF)  # != off its boundary: true except on a null set
+        kids = [build(k) for k in c.children]
+        op = "min" if isinstance(c, And) else "max"
+        identity = _INF if op == "min" else -_INF
+        consts = [k[1] for k in kids if k[0] == "const"]
+        rest = [k for k in kids if k[0] != "const"]
+        if consts:
+            folded = min(consts) if op == "min" else max(consts)
+            if (op == "min" and folded == -_INF) or (op == "max" and folded == _INF):
+                return ("const", folded)
+            if folded != identity:
+                rest.append(("const", folded))
+        if not rest:
+            return ("const", identity)
+        return rest[0] if len(rest) == 1 else (op, rest)
+
+    node = build(cond)
+    return Robustness(node, sorted(set(surfaces)))
+
+
+def _eval_scalar(node: Node, v: Sequence[float]) -> float:
+    tag = node[0]
+    if tag == "slot":
+        return v[node[1]]
+    if tag == "min":
+        return min(_eval_scalar(k, v) for k in node[1])
+    if tag == "max":
+        return max(_eval_scalar(k, v) for k in node[1])
+    if tag == "band":
+        return node[2] - abs(v[node[1]])
+    if tag == "absm":
+        return abs(v[node[1]]) - node[2]
+    return float(node[1])
+
+
+def _eval_grid(node: Node, v: np.ndarray) -> Any:
+    tag = node[0]
+    if tag == "slot":
+        return v[node[1]]
+    if tag in ("min", "max"):
+        fn = np.minimum if tag == "min" else np.maximum
+        out = _eval_grid(node[1][0], v)
+        for k in node[1][1:]:
+            out = fn(out, _eval_grid(k, v))
+        return out
+    if tag == "band":
+        return node[2] - np.abs(v[node[1]])
+    if tag == "absm":
+        return np.abs(v[node[1]]) - node[2]
+    return float(node[1])
+
+
+@dataclass
+class SegmentEvent:
+    """One event function of a segment: ``g(t, y) = rho(t, y) + offset``, terminal.
+
+    ``role`` is ``"edge"`` (``edge`` set), ``"invariant"`` or ``"surface"`` (an ``==``/``!=``
+    atom's own crossing); ``what`` names it in messages; ``band0`` is the band of its atoms at
+    the segment's start.
+    """
+
+    role: str
+    direction: float
+    scalar: Callable[[float, np.ndarray], float]
+    grid: Callable[[np.ndarray, np.ndarray], np.ndarray] | None
+    what: str
+    band0: float = 0.0
+    offset: float = 0.0
+    edge: int | None = None
+    #: Before this time a +1 (-1) event reads -1 (+1): it cannot fire. Set after a segment
+    #: that made no progress, so that an event at a discontinuity of its function (where the
+    #: root lands on the old side) is looked at again just past it.
+    gate: float = -math.inf
+
+    def __call__(self, t: float, y: np.ndarray) -> float:
+        if t < self.gate and self.direction:
+            return -self.direction
+        return self.scalar(t, y) + self.offset
+
+    def on_grid(self, ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
+        """``g`` at every grid point (``ys`` of shape (n_vars, n_points))."""
+        if self.grid is None:
+            return np.array([self(float(t), ys[:, i]) for i, t in enumerate(ts)])
+        g = self.grid(ts, ys) + self.offset
+        if self.direction and self.gate > -math.inf:
+            g = np.where(ts < self.gate, -self.direction, g)
+        return g
+
+    def as_solver_event(self) -> Callable[[float, np.ndarray], float]:
+        def g(t: float, y: np.ndarray) -> float:
+            return self(t, y)
+
+        g.terminal = True  # type: ignore[attr-defined]
+        g.direction = self.direction  # type: ignore[attr-defined]
+        return g
+
+
+def edge_offset(rho0: float, band: float) -> float:
+    """Offset of an edge event whose robustness starts at ``rho0`` (see the module doc)."""
+    return -(max(rho0, 0.0) + band) if rho0 >= -band else 0.0
+
+
+def invariant_offset(rho0: float, band: float) -> float:
+    """Offset of an invariant event whose robustness starts at ``rho0``."""
+    return -min(rho0, 0.0) + band if rho0 <= band else 0.0
