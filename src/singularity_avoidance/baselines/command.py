@@ -79,7 +79,11 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     check_output_dir(out)
     options = CompareOptions(
-        lambda_max=args.dls_lambda_max, epsilon=args.dls_epsilon, variant=args.dls_variant, t_end=args.t_end
+        lambda_max=args.dls_lambda_max,
+        epsilon=args.dls_epsilon,
+        variant=args.dls_variant,
+        t_end=args.t_end,
+        hybrid_analysis=not args.no_hybrid_figures,
     )
     result = compare(specs, options)
     written = write_report(out, result)

@@ -58,18 +58,21 @@ BASELINES: tuple[str, ...] = ("fixed state", "DLS", "pseudoinverse")
 class CompareOptions:
     """Options of a comparison.
 
-    ``lambda_max`` (m, the unit of σ) and ``epsilon`` are the DLS damping parameters:
-    with ``variant="sigma"`` ``epsilon`` is the σ_min threshold ε (default: σ_min of the
-    initial state's J_s at its singular-vicinity posture q_sv, so that DLS starts damping about
-    where the hybrid method leaves the state); with ``variant="manipulability"`` it is w0
-    (default: ``|det J_s(q_sv)|``). ``t_end`` overrides the spec's horizon (s).
+        ``lambda_max`` (m, the unit of σ) and ``epsilon`` are the DLS damping parameters:
+        with ``variant="sigma"`` ``epsilon`` is the σ_min threshold ε (default: σ_min of the
+        initial state's J_s at its singular-vicinity posture q_sv, so that DLS starts damping about
+        where the hybrid method leaves the state); with ``variant="manipulability"`` it is w0
+        (default: ``|det J_s(q_sv)|``). ``t_end`` overrides the spec's horizon (s); ``per_segment``
+    is the number of uniform samples per flow segment (besides the integrator's points);
+    ``hybrid_analysis`` keeps the hybrid runs' :class:`~..analysis.RunAnalysis` (for its figures).
     """
 
     lambda_max: float = 0.5
     epsilon: float | None = None
     variant: DampingVariant = "sigma"
     t_end: float | None = None
-    per_segment: int = 1000
+    per_segment: int = 500
+    hybrid_analysis: bool = True
 
 
 @dataclass
@@ -128,8 +131,11 @@ def _options(spec: LoadedSpec, options: CompareOptions) -> SimulationOptions:
     return spec.options if options.t_end is None else spec.options.with_changes(t_end=options.t_end)
 
 
-def run_hybrid(spec: LoadedSpec, scenario: str, options: CompareOptions) -> tuple[RunSeries, RunAnalysis]:
-    """Simulate the spec's avoidance automaton; its series and its :class:`RunAnalysis`."""
+def run_hybrid(
+    spec: LoadedSpec, scenario: str, options: CompareOptions
+) -> tuple[RunSeries, RunAnalysis | None]:
+    """Simulate the spec's avoidance automaton; its series and (``options.hybrid_analysis``)
+    its :class:`RunAnalysis`."""
     cs = case_study_of(spec.automaton)
     trajectory = simulate(spec.automaton, _options(spec, options))
     series = run_metrics(
@@ -143,7 +149,8 @@ def run_hybrid(spec: LoadedSpec, scenario: str, options: CompareOptions) -> tupl
         initial_secondary=_initial_secondary(cs),
         per_segment=options.per_segment,
     )
-    return series, analyse(spec.automaton, trajectory, scenario)
+    analysis = analyse(spec.automaton, trajectory, scenario) if options.hybrid_analysis else None
+    return series, analysis
 
 
 def run_baseline(
@@ -193,7 +200,8 @@ def compare(
         say(f"compare: {scenario}: hybrid ...")
         series, analysis = run_hybrid(spec, scenario, opts)
         result.series.append(series)
-        result.analyses.append(analysis)
+        if analysis is not None:
+            result.analyses.append(analysis)
         sim = _options(spec, opts)
         key = _baseline_key(cs, sim)
         if key in done:
@@ -224,4 +232,3 @@ def compare(
     for s in result.series:
         s.metrics.setdefault("scenarios", [s.scenario])
     return result
-

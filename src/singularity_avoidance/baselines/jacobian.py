@@ -21,12 +21,16 @@ from ..chain import PlanarChain
 from ..kinematics import chain_geometry
 from ..twists import joint_twists
 
-__all__ = ["end_effector_jacobian", "manipulability", "pose_and_jacobian"]
+__all__ = ["end_effector_jacobian", "manipulability", "network_about_end_effector", "pose_and_jacobian"]
 
 FloatArray = npt.NDArray[np.float64]
 
 #: Rows of the twist [ω, v_x, v_y] in the order of the task vector [x_e, y_e, φ_e].
 _TASK_ROWS = [1, 2, 0]
+#: ... and back: the twist rows [ω, v_x, v_y] of J's rows.
+_TWIST_ROWS = [2, 0, 1]
+#: Virtual-chain screws [$φe $ye $xe] about the end-effector point (rows ω, v_x, v_y).
+_VIRTUAL_AT_END_EFFECTOR = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]])
 
 
 def pose_and_jacobian(chain: PlanarChain, q: Sequence[float] | FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -46,3 +50,9 @@ def manipulability(jacobian: FloatArray) -> float:
     """Yoshikawa's manipulability ``w = sqrt(det(J Jᵀ))`` (``|det J|`` for a square J)."""
     value = float(np.linalg.det(jacobian @ jacobian.T))
     return math.sqrt(max(value, 0.0))
+
+
+def network_about_end_effector(jacobian: FloatArray) -> FloatArray:
+    """The Davies network matrix ``[$_1 … $_n −$φe −$ye −$xe]`` about the end-effector point,
+    from J (the same as :func:`..davies.network_matrix` with ``reference`` = that point)."""
+    return np.hstack([jacobian[_TWIST_ROWS, :], -_VIRTUAL_AT_END_EFFECTOR])

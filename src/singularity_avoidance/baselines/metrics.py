@@ -167,9 +167,7 @@ def run_metrics(
         "peak_joint_rate": float(peak[k_peak, j_peak]) if peak[k_peak, j_peak] >= 0 else math.nan,
         "peak_joint": chain.names[int(j_peak)],
         "peak_joint_rate_t_s": float(t[k_peak]),
-        "peak_rate_per_joint": {
-            name: _nan_max(np.abs(qdot[:, i])) for i, name in enumerate(chain.names)
-        },
+        "peak_rate_per_joint": {name: _nan_max(np.abs(qdot[:, i])) for i, name in enumerate(chain.names)},
         "min_det_active": _nan_min(det_active),
         "min_det_initial_state": _nan_min(det_initial),
         "min_manipulability": _nan_min(manip),

@@ -17,8 +17,8 @@ import numpy.typing as npt
 from hybrid_automata.model import CallableFlow, HybridAutomaton, Location
 
 from ..chain import PlanarChain
-from ..kinematics import end_effector_pose
 from ..task import EndEffectorTask
+from .jacobian import pose_and_jacobian
 from .resolvers import RateResolver
 
 __all__ = ["BaselineModel", "baseline_automaton"]
@@ -37,14 +37,15 @@ class BaselineModel:
         self.gain = float(gain)
         self.resolver = resolver
 
-    def imposed_rates(self, t: float, q: FloatArray) -> FloatArray:
-        """``ξ̇* = [ẋ_e, ẏ_e, φ̇_e]`` at ``(t, q)`` (m/s, m/s, rad/s)."""
+    def imposed_rates(self, t: float, pose: FloatArray) -> FloatArray:
+        """``ξ̇* = [ẋ_e, ẏ_e, φ̇_e]`` at time ``t`` and pose ``ξ`` (m/s, m/s, rad/s)."""
         xi_d, xi_d_dot, _ = self.task.evaluate(t)
-        return np.asarray(xi_d_dot + self.gain * (xi_d - end_effector_pose(self.chain, q)), dtype=float)
+        return np.asarray(xi_d_dot + self.gain * (xi_d - pose), dtype=float)
 
     def joint_rates(self, t: float, q: FloatArray) -> FloatArray:
-        """All joint rates (n,) at ``(t, q)``."""
-        return self.resolver.rates(q, self.imposed_rates(t, q))
+        """All joint rates (n,) at ``(t, q)`` (one forward-kinematics evaluation)."""
+        pose, jacobian = pose_and_jacobian(self.chain, q)
+        return self.resolver.rates(q, self.imposed_rates(t, pose), jacobian)
 
     def flow(self, t: float, y: FloatArray) -> FloatArray:
         return self.joint_rates(t, np.asarray(y, dtype=float))

@@ -123,10 +123,14 @@ def write_report(out: Path, comparison: Comparison) -> list[Path]:
     md, js, png = out / "comparison.md", out / "comparison.json", out / "comparison.png"
     text = markdown_table(comparison.rows)
     if comparison.dls:
-        text += "\nDLS damping: " + "; ".join(
-            f"{scenario}: {d['formula']}, λ_max = {d['lambda_max']:g}, ε = {d['epsilon']:.6g}"
-            for scenario, d in comparison.dls.items()
-        ) + "\n"
+        text += (
+            "\nDLS damping: "
+            + "; ".join(
+                f"{scenario}: {d['formula']}, λ_max = {d['lambda_max']:g}, ε = {d['epsilon']:.6g}"
+                for scenario, d in comparison.dls.items()
+            )
+            + "\n"
+        )
     atomic_write_text(md, text)
     write_json(js, comparison)
     save_figure(comparison_figure(comparison), png)

@@ -6,7 +6,8 @@ case study's gain K) to all joint rates (n,), in chain order:
 
 * :class:`FixedState` -- one kinematic state for the whole run: the primary joints are held
   at rest (as the avoidance automaton holds them at t = 0) and the three secondary joints solve
-  the Davies system ``Ns Ψs = −Np Ψp`` exactly (:func:`..davies.solve_secondary`, which raises
+  the Davies system ``Ns Ψs = −Np Ψp`` exactly (network matrix about the end-effector point;
+  :func:`..davies.solve_secondary`, which raises
   :class:`..davies.SingularSecondaryError` where Ns is singular);
 * :class:`DampedLeastSquares` -- the same secondary set, with ``Ψs = J_sᵀ (J_s J_sᵀ + λ² I)⁻¹ ξ̇*``
   and a damping λ that grows near the singularity (:func:`sigma_damping`,
@@ -26,8 +27,8 @@ import numpy as np
 import numpy.typing as npt
 
 from ..chain import PlanarChain
-from ..davies import column_names, network_matrix, solve_secondary
-from .jacobian import pose_and_jacobian
+from ..davies import column_names, solve_secondary
+from .jacobian import end_effector_jacobian, network_about_end_effector
 
 __all__ = [
     "DampedLeastSquares",
@@ -49,8 +50,9 @@ class RateResolver(Protocol):
     name: str
     secondary: tuple[str, ...]
 
-    def rates(self, q: FloatArray, xi_dot: FloatArray) -> FloatArray:
-        """All joint rates (n,) at posture ``q`` for the end-effector rates ``xi_dot``."""
+    def rates(self, q: FloatArray, xi_dot: FloatArray, jacobian: FloatArray | None = None) -> FloatArray:
+        """All joint rates (n,) at posture ``q`` for the end-effector rates ``xi_dot``;
+        ``jacobian`` is J(q) when the caller has it (:func:`.jacobian.end_effector_jacobian`)."""
         ...
 
     def damping(self, q: FloatArray) -> float:
@@ -96,9 +98,10 @@ class FixedState:
     def damping(self, q: FloatArray) -> float:
         return 0.0
 
-    def rates(self, q: FloatArray, xi_dot: FloatArray) -> FloatArray:
+    def rates(self, q: FloatArray, xi_dot: FloatArray, jacobian: FloatArray | None = None) -> FloatArray:
         n = self.chain.n
-        network = network_matrix(self.chain, q)
+        jac = end_effector_jacobian(self.chain, q) if jacobian is None else jacobian
+        network = network_about_end_effector(jac)
         # primary magnitudes in column order: held robot joints (0), then φ̇e, ẏe, ẋe
         psi = np.zeros(n + 3)
         psi[n:] = (xi_dot[2], xi_dot[1], xi_dot[0])
@@ -152,10 +155,10 @@ class DampedLeastSquares:
         return manipulability_damping(abs(float(np.linalg.det(js))), self.lambda_max, self.epsilon)
 
     def damping(self, q: FloatArray) -> float:
-        return self.damping_of(pose_and_jacobian(self.chain, q)[1][:, self._sec])
+        return self.damping_of(end_effector_jacobian(self.chain, q)[:, self._sec])
 
-    def rates(self, q: FloatArray, xi_dot: FloatArray) -> FloatArray:
-        _, jac = pose_and_jacobian(self.chain, q)
+    def rates(self, q: FloatArray, xi_dot: FloatArray, jacobian: FloatArray | None = None) -> FloatArray:
+        jac = end_effector_jacobian(self.chain, q) if jacobian is None else jacobian
         js = jac[:, self._sec]
         lam = self.damping_of(js)
         out = np.zeros(self.chain.n)
@@ -174,6 +177,6 @@ class Pseudoinverse:
     def damping(self, q: FloatArray) -> float:
         return 0.0
 
-    def rates(self, q: FloatArray, xi_dot: FloatArray) -> FloatArray:
-        _, jac = pose_and_jacobian(self.chain, q)
+    def rates(self, q: FloatArray, xi_dot: FloatArray, jacobian: FloatArray | None = None) -> FloatArray:
+        jac = end_effector_jacobian(self.chain, q) if jacobian is None else jacobian
         return jac.T @ np.linalg.solve(jac @ jac.T, xi_dot)
