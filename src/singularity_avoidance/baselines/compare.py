@@ -178,7 +178,9 @@ def run_baseline(
 
 
 def _baseline_key(cs: CaseStudy, sim: SimulationOptions) -> tuple[Any, ...]:
-    return (cs.chain, cs.task, cs.posture, cs.config.clik_gain, _initial_secondary(cs), sim)
+    """Everything a baseline run depends on (the vicinity sets DLS's default ε)."""
+    initial = cs.states[cs.initial_location]
+    return (cs.chain, cs.task, cs.posture, cs.config.clik_gain, initial.secondary, initial.vicinity, sim)
 
 
 def compare(
