@@ -73,3 +73,15 @@ def test_default_epsilon_is_the_vicinity_sigma_min() -> None:
     assert 0.0 < default_epsilon(cs, "sigma") < 1.0
     # |det J_s(q_sv)| = a1 a2 |sin 0.78|
     assert default_epsilon(cs, "manipulability") == pytest.approx(5.0 * abs(math.sin(0.78)))
+
+
+def test_baselines_are_shared_only_between_specs_with_the_same_task() -> None:
+    from singularity_avoidance.baselines.compare import compare
+
+    same = load_spec(RAIL_3R)
+    other = load_spec(RAIL_3R, overrides={"task.moves.0.displacement": "-0.1"})
+    options = CompareOptions(t_end=0.5, per_segment=50, hybrid_analysis=False)
+    rows = compare([same, load_spec(RAIL_3R), other], options, log=lambda _: None).rows
+    assert [r["method"] for r in rows] == ["hybrid"] * 3 + [*BASELINES, *BASELINES]
+    assert all(r["scenarios"] == ["rail_3r", "rail_3r"] for r in rows[3:6])
+    assert all(r["scenarios"] == ["rail_3r"] for r in rows[6:])
