@@ -11,7 +11,7 @@ comparison's columns. Units: s, m, rad, m/s, rad/s; "peak joint rate" is the lar
 * ``det_initial``: ``|det|`` of the initial kinematic state's set, whatever the active one is,
   so that a passage through the initial state's singularity shows in every method;
 * ``initial_primaries_at_rest_until_s``: how long the joints outside the initial secondary set
-  (the 2P4R's base) stay at rest (``|q̇| ≤ 1e-9``): the hybrid method and the fixed-state
+  (the 2P4R's base) stay at rest (``|q̇| ≤ 1e-9``; the last sample before they move): the hybrid method and the fixed-state
   baselines leave them still while the initial state can do the task;
 * ``prismatic_travel`` / ``revolute_travel``: ``Σ_i ∫ |q̇_i| dt`` over the prismatic
   (m) and the revolute (rad) joints.
@@ -150,8 +150,9 @@ def run_metrics(
     )
     primaries = [i for i in range(n) if i not in init_idx]
     moving = np.any(np.abs(np.nan_to_num(qdot[:, primaries])) > REST_RATE, axis=1) if primaries else []
-    first_move = int(np.argmax(moving)) if np.any(moving) else None
-    at_rest_until = float(t[first_move]) if first_move is not None else float(t[-1])
+    # the last sample before the first one where they move (the whole run if they never do)
+    first_move = int(np.argmax(moving)) if np.any(moving) else len(t)
+    at_rest_until = float(t[max(first_move - 1, 0)])
     peak = np.where(np.isfinite(qdot), np.abs(qdot), -1.0)
     k_peak, j_peak = np.unravel_index(int(np.argmax(peak)), peak.shape)
     term = trajectory.termination
