@@ -11,8 +11,9 @@ comparison's columns. Units: s, m, rad, m/s, rad/s; "peak joint rate" is the lar
 * ``det_initial``: ``|det|`` of the initial kinematic state's set, whatever the active one is,
   so that a passage through the initial state's singularity shows in every method;
 * ``initial_primaries_at_rest_until_s``: how long the joints outside the initial secondary set
-  (the 2P4R's base) stay at rest (``|q̇| ≤ 1e-9``; the last sample before they move): the hybrid method and the fixed-state
-  baselines leave them still while the initial state can do the task;
+  (the 2P4R's base) stay at rest (``|q̇| ≤ 1e-9``; the last sample before they move): the
+  hybrid method and the fixed-state baselines leave them still while the initial state can do
+  the task;
 * ``prismatic_travel`` / ``revolute_travel``: ``Σ_i ∫ |q̇_i| dt`` over the prismatic
   (m) and the revolute (rad) joints.
 """
