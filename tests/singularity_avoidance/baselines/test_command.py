@@ -91,3 +91,11 @@ def test_a_spec_without_the_plugin_exits_2(tmp_path: Path, capsys: pytest.Captur
 
 def test_a_missing_spec_exits_2(tmp_path: Path) -> None:
     assert main(["compare", str(tmp_path / "nope.yaml"), "--out", str(tmp_path / "o")]) == 2
+
+
+def test_without_spec_the_shipped_case_studies_are_compared(tmp_path: Path) -> None:
+    out = tmp_path / "default"
+    assert main(["compare", "--t-end", "0.5", "--out", str(out), "--no-hybrid-figures"]) == 0
+    rows = json.loads((out / "comparison.json").read_text())["rows"]
+    assert [r["scenario"] for r in rows if r["method"] == "hybrid"] == ["three_states", "four_states"]
+    assert len(rows) == 5
