@@ -60,6 +60,7 @@ def _positive(name: str, value: float | None) -> None:
 def run(args: argparse.Namespace) -> int:
     _positive("--t-end", args.t_end)
     _positive("--dls-epsilon", args.dls_epsilon)
+    _positive("--pinv-weight", args.pinv_weight)
     if not (math.isfinite(args.dls_lambda_max) and args.dls_lambda_max >= 0):
         raise InvalidOptionError(f"--dls-lambda-max must be >= 0, got {args.dls_lambda_max!r}")
     if args.specs:
@@ -82,6 +83,7 @@ def run(args: argparse.Namespace) -> int:
         lambda_max=args.dls_lambda_max,
         epsilon=args.dls_epsilon,
         variant=args.dls_variant,
+        pinv_weight=args.pinv_weight,
         t_end=args.t_end,
         hybrid_analysis=not args.no_hybrid_figures,
     )
@@ -134,6 +136,13 @@ def register(subparsers: Any) -> None:
         choices=["sigma", "manipulability"],
         default="sigma",
         help="DLS damping: sigma (Chiaverini, default) or manipulability (Nakamura-Hanafusa)",
+    )
+    p.add_argument(
+        "--pinv-weight",
+        type=float,
+        default=1.0,
+        help="pseudoinverse: weight of the joints outside the initial secondary set in the "
+        "norm Σ w_i q̇_i² (default 1: plain minimum norm)",
     )
     p.add_argument("--no-hybrid-figures", action="store_true", help="skip the hybrid method's own figures")
     p.set_defaults(handler=run)

@@ -58,18 +58,21 @@ BASELINES: tuple[str, ...] = ("fixed state", "DLS", "pseudoinverse")
 class CompareOptions:
     """Options of a comparison.
 
-        ``lambda_max`` (m, the unit of σ) and ``epsilon`` are the DLS damping parameters:
-        with ``variant="sigma"`` ``epsilon`` is the σ_min threshold ε (default: σ_min of the
-        initial state's J_s at its singular-vicinity posture q_sv, so that DLS starts damping about
-        where the hybrid method leaves the state); with ``variant="manipulability"`` it is w0
-        (default: ``|det J_s(q_sv)|``). ``t_end`` overrides the spec's horizon (s); ``per_segment``
-    is the number of uniform samples per flow segment (besides the integrator's points);
-    ``hybrid_analysis`` keeps the hybrid runs' :class:`~..analysis.RunAnalysis` (for its figures).
+            ``lambda_max`` (m, the unit of σ) and ``epsilon`` are the DLS damping parameters:
+            with ``variant="sigma"`` ``epsilon`` is the σ_min threshold ε (default: σ_min of the
+            initial state's J_s at its singular-vicinity posture q_sv, so that DLS starts damping about
+            where the hybrid method leaves the state); with ``variant="manipulability"`` it is w0
+            (default: ``|det J_s(q_sv)|``). ``pinv_weight`` weighs the rates of the joints outside the
+    initial secondary set (the 2P4R's base) in the pseudoinverse's norm (1: plain minimum norm).
+    ``t_end`` overrides the spec's horizon (s); ``per_segment``
+        is the number of uniform samples per flow segment (besides the integrator's points);
+        ``hybrid_analysis`` keeps the hybrid runs' :class:`~..analysis.RunAnalysis` (for its figures).
     """
 
     lambda_max: float = 0.5
     epsilon: float | None = None
     variant: DampingVariant = "sigma"
+    pinv_weight: float = 1.0
     t_end: float | None = None
     per_segment: int = 500
     hybrid_analysis: bool = True
@@ -114,7 +117,10 @@ def make_resolver(method: str, cs: CaseStudy, options: CompareOptions) -> RateRe
             cs.chain, secondary, lambda_max=options.lambda_max, epsilon=eps, variant=options.variant
         )
     if method == "pseudoinverse":
-        return Pseudoinverse(cs.chain)
+        if options.pinv_weight == 1.0:
+            return Pseudoinverse(cs.chain)
+        heavy = {j: options.pinv_weight for j in cs.chain.names if j not in secondary}
+        return Pseudoinverse(cs.chain, name=f"pseudoinverse (weight {options.pinv_weight:g})", weights=heavy)
     raise ValueError(f"unknown baseline {method!r}; baselines: {', '.join(BASELINES)}")
 
 
@@ -163,7 +169,7 @@ def run_baseline(
     trajectory = simulate(automaton, sim)
     all_joints = method == "pseudoinverse"
     series = run_metrics(
-        method=method,
+        method=resolver.name if all_joints else method,
         scenario=scenario,
         chain=cs.chain,
         task=cs.task,

@@ -93,7 +93,7 @@ def comparison_figure(comparison: Comparison) -> Figure:
     ]
     hybrid_index = 0
     for series in comparison.series:
-        color = _COLORS.get(series.method, "black")
+        color = _COLORS.get(series.method.split(" (")[0], "black")
         if series.method == "hybrid":
             style = _STYLES[hybrid_index % len(_STYLES)]
             hybrid_index += 1

@@ -12,7 +12,8 @@ case study's gain K) to all joint rates (n,), in chain order:
 * :class:`DampedLeastSquares` -- the same secondary set, with ``Ψs = J_sᵀ (J_s J_sᵀ + λ² I)⁻¹ ξ̇*``
   and a damping λ that grows near the singularity (:func:`sigma_damping`,
   :func:`manipulability_damping`);
-* :class:`Pseudoinverse` -- every joint, minimum-norm: ``q̇ = J⁺ ξ̇* = Jᵀ (J Jᵀ)⁻¹ ξ̇*``.
+* :class:`Pseudoinverse` -- every joint, minimum-norm: ``q̇ = J⁺ ξ̇* = Jᵀ (J Jᵀ)⁻¹ ξ̇*``, or
+  with a weighted norm ``Σ w_i q̇_i²``.
 
 ``damping(q)`` gives the damping λ a resolver applies at ``q`` (0 for the undamped ones).
 """
@@ -20,7 +21,7 @@ case study's gain K) to all joint rates (n,), in chain order:
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Literal, Protocol
 
 import numpy as np
@@ -167,16 +168,30 @@ class DampedLeastSquares:
 
 
 class Pseudoinverse:
-    """Minimum-norm rates over every joint: ``q̇ = Jᵀ (J Jᵀ)⁻¹ ξ̇*`` (J full row rank)."""
+    """Minimum-norm rates over every joint: ``q̇ = Jᵀ (J Jᵀ)⁻¹ ξ̇*`` (J full row rank).
 
-    def __init__(self, chain: PlanarChain, name: str = "pseudoinverse") -> None:
+    With ``weights`` (joint name → w > 0, default 1) the norm is ``Σ w_i q̇_i²``:
+    ``q̇ = W⁻¹ Jᵀ (J W⁻¹ Jᵀ)⁻¹ ξ̇*``; a heavy weight makes a joint move less.
+    """
+
+    def __init__(
+        self, chain: PlanarChain, name: str = "pseudoinverse", weights: Mapping[str, float] | None = None
+    ) -> None:
         self.name = name
         self.chain = chain
         self.secondary = chain.names
+        given = dict(weights or {})
+        for joint, w in given.items():
+            chain.index(joint)  # UnknownJointError names the joints
+            if not (math.isfinite(w) and w > 0):
+                raise ValueError(f"weight of joint {joint!r} must be a positive number, got {w!r}")
+        self.weights = tuple(float(given.get(j, 1.0)) for j in chain.names)
+        self._inverse_weights = 1.0 / np.array(self.weights)
 
     def damping(self, q: FloatArray) -> float:
         return 0.0
 
     def rates(self, q: FloatArray, xi_dot: FloatArray, jacobian: FloatArray | None = None) -> FloatArray:
         jac = end_effector_jacobian(self.chain, q) if jacobian is None else jacobian
-        return jac.T @ np.linalg.solve(jac @ jac.T, xi_dot)
+        weighted = jac * self._inverse_weights  # J W⁻¹
+        return weighted.T @ np.linalg.solve(weighted @ jac.T, xi_dot)

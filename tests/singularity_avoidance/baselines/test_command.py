@@ -47,9 +47,9 @@ def test_compare_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
 
 def test_compare_other_robot(tmp_path: Path) -> None:
     out = tmp_path / "rail"
-    assert main(["compare", RAIL_3R, "--out", str(out)]) == 0
+    assert main(["compare", RAIL_3R, "--out", str(out), "--pinv-weight", "50"]) == 0
     rows = json.loads((out / "comparison.json").read_text())["rows"]
-    assert [r["method"] for r in rows] == ["hybrid", "fixed state", "DLS", "pseudoinverse"]
+    assert [r["method"] for r in rows] == ["hybrid", "fixed state", "DLS", "pseudoinverse (weight 50)"]
     assert all(r["reaches_t_end"] and r["max_position_error_m"] < 1e-9 for r in rows)
     # the hybrid method's own figures, as `hybrid reproduce` draws them
     assert {p.name for p in out.glob("rail_3r_*.png")} >= {"rail_3r_gamma.png", "rail_3r_error.png"}
@@ -73,6 +73,7 @@ def test_unwritable_out_exits_2_before_any_run(
         (["--dls-epsilon", "0"], "--dls-epsilon"),
         (["--dls-lambda-max", "-1"], "--dls-lambda-max"),
         (["--t-end", "nan"], "--t-end"),
+        (["--pinv-weight", "0"], "--pinv-weight"),
     ],
 )
 def test_invalid_options_exit_2(

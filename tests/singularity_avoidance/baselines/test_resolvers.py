@@ -22,7 +22,7 @@ from singularity_avoidance.baselines.resolvers import (
     manipulability_damping,
     sigma_damping,
 )
-from singularity_avoidance.chain import PlanarChain, paper_2p4r
+from singularity_avoidance.chain import PlanarChain, UnknownJointError, paper_2p4r
 from singularity_avoidance.davies import SingularSecondaryError, joint_rates, network_matrix
 from singularity_avoidance.kinematics import end_effector_pose
 
@@ -178,3 +178,26 @@ def test_network_about_end_effector_is_the_davies_network_there(q: tuple[float, 
     np.testing.assert_allclose(
         network_about_end_effector(end_effector_jacobian(chain, qq)), expected, atol=1e-12
     )
+
+
+@given(postures, rates3, st.floats(0.01, 1000.0))
+def test_weighted_pseudoinverse_minimises_the_weighted_norm(
+    q: tuple[float, ...], xi: tuple[float, ...], w: float
+) -> None:
+    """q̇ = W^{-1/2} (J W^{-1/2})⁺ ξ̇: the minimum of Σ w_i q̇_i² subject to J q̇ = ξ̇."""
+    chain = paper_2p4r()
+    qq, xi_dot = np.array(q), np.array(xi)
+    weights = {"x": w, "y": w, "phi": w}
+    rates = Pseudoinverse(chain, weights=weights).rates(qq, xi_dot)
+    jac = end_effector_jacobian(chain, qq)
+    scale = 1.0 / np.sqrt(np.array([w, w, w, 1.0, 1.0, 1.0]))
+    expected = scale * np.linalg.lstsq(jac * scale, xi_dot, rcond=None)[0]
+    np.testing.assert_allclose(rates, expected, atol=1e-9)
+    np.testing.assert_allclose(jac @ rates, xi_dot, atol=1e-9)
+
+
+def test_weighted_pseudoinverse_rejects_bad_weights() -> None:
+    with pytest.raises(ValueError, match="positive"):
+        Pseudoinverse(paper_2p4r(), weights={"x": 0.0})
+    with pytest.raises(UnknownJointError, match="joints"):
+        Pseudoinverse(paper_2p4r(), weights={"nope": 2.0})
