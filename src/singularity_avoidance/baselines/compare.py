@@ -232,7 +232,7 @@ def compare(
             "formula": (
                 "λ² = λ_max² (1 − (σ_min/ε)²) for σ_min < ε, else 0"
                 if resolver.variant == "sigma"
-                else "λ = λ_max (1 − w/w0) for w = |det J_s| < w0, else 0"
+                else "λ² = λ_max² (1 − w/w0)² for w = |det J_s| < w0, else 0"
             ),
         }
         baselines.extend(runs)

@@ -77,7 +77,8 @@ def sigma_damping(sigma_min: float, lambda_max: float, epsilon: float) -> float:
 def manipulability_damping(w: float, lambda_max: float, w0: float) -> float:
     """Damping λ of Nakamura & Hanafusa's manipulability rule.
 
-    ``λ = λ_max (1 − w/w0)`` for ``w < w0``, else 0, with ``w = |det J_s|`` the manipulability.
+    ``λ² = λ_max² (1 − w/w0)²`` (their ``k = k0 (1 − w/w0)²``) for ``w < w0``, else 0, with
+    ``w = |det J_s|`` the manipulability.
     """
     if lambda_max < 0 or not w0 > 0:
         raise ValueError(f"need lambda_max >= 0 and w0 > 0, got {lambda_max}, {w0}")
