@@ -91,8 +91,10 @@ def test_product_is_built_on_demand() -> None:
     )
     product = ProductAutomaton(net)
     assert net._locations == {}  # nothing composed before the run
-    simulate_network(product, t_end=0.5)
-    assert len(net._locations) == 1  # only the initial product location was entered
+    traj = simulate_network(product, t_end=0.5)
+    assert traj.jumps == []
+    # the initial location, and the target of its edge (whose invariant the simulator checks)
+    assert {loc.name for loc in net._locations.values()} == {"low", "high"}
 
 
 def test_flatten_gives_the_same_trajectory() -> None:
@@ -192,9 +194,14 @@ def toggles(periods: list[float]) -> Network:
 def test_only_the_visited_product_locations_are_composed() -> None:
     periods = [1.1 + 0.2 * i for i in range(8)]  # 2**8 = 256 product locations
     net = toggles(periods)
-    traj = simulate_network(ProductAutomaton(net), t_end=2.5, **OPTS)
+    product = ProductAutomaton(net)
+    traj = simulate_network(product, t_end=2.5, **OPTS)
     visited = {s.location for s in traj.segments}
-    assert len(net._locations) == len(visited) < 2 ** len(periods)
+    frontier = {e.target for name in visited for _, e in product.outgoing(name)}
+    composed = {loc.name for loc in net._locations.values()}
+    # entered, or checked as an edge's target (target invariants): far fewer than 2**8
+    assert visited <= composed <= visited | frontier
+    assert len(composed) <= len(visited) * (1 + len(periods)) < 2 ** len(periods)
     expected = sorted(k * p for p in periods for k in (1, 2) if k * p <= 2.5)
     assert [j.t for j in traj.jumps] == pytest.approx(expected, abs=1e-9)
 

@@ -17,8 +17,8 @@ SPEC = """\
 name: two-rooms
 variables: [x, y]
 locations:
-  cold: {flow: {x: 1, y: 0}, invariant: x <= 0}
-  warm: {flow: {x: -1, y: 0}, invariant: x >= 0}
+  cold: {flow: {x: -1, y: 0}, invariant: x <= 0}
+  warm: {flow: {x: 1, y: 0}, invariant: x >= 0}
 edges:
   - {source: cold, target: warm, guard: x >= 0}
   - {source: warm, target: cold, guard: x <= 0}
@@ -104,8 +104,8 @@ components:
   room:
     variables: [x]
     locations:
-      cold: {flow: {x: 1}, invariant: x <= 0}
-      warm: {flow: {x: -1}, invariant: x >= 0}
+      cold: {flow: {x: -1}, invariant: x <= 0}
+      warm: {flow: {x: 1}, invariant: x >= 0}
     edges:
       - {source: cold, target: warm, guard: x >= 0}
       - {source: warm, target: cold, guard: x <= 0}
