@@ -8,9 +8,13 @@ from typing import Any
 
 from .errors import InvalidOptionError
 
-__all__ = ["MAX_IMPLIED_STEPS", "SOLVE_IVP_METHODS", "SimulationOptions"]
+__all__ = ["MAX_IMPLIED_STEPS", "RECORD_MODES", "SOLVE_IVP_METHODS", "SimulationOptions"]
 
 SOLVE_IVP_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+
+#: What a run keeps: every solver point and the dense output, the points only, or only the
+#: segments' end points (and the jumps).
+RECORD_MODES = ("dense", "samples", "jumps")
 
 #: Largest number of integration steps a run's settings may imply ((t_end - t0) / max_step).
 MAX_IMPLIED_STEPS = 1e9
@@ -26,7 +30,9 @@ class SimulationOptions:
     ``|s| <= event_tol * (1 + scale)`` (see :mod:`hybrid_automata.boundary`).
     ``target_invariant`` is ``"check"`` (an edge is enabled only if the target location's
     invariant holds at the reset state, as in SpaceEx and CORA) or ``"ignore"``.
-    ``max_memory_mb`` bounds the memory of the recorded trajectory (cause ``memory_limit``).
+    ``max_memory_mb`` bounds the memory of the recorded trajectory (cause ``memory_limit``);
+    ``record`` (:data:`RECORD_MODES`) chooses what is kept: with ``samples`` or ``jumps`` the
+    solver is restarted every ~2000 steps so that memory stays flat on long runs.
     """
 
     t_end: float = 10.0
@@ -44,6 +50,7 @@ class SimulationOptions:
     dense_checks: int = 8
     target_invariant: str = "check"
     max_memory_mb: float = 512.0
+    record: str = "dense"
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.t_end) and math.isfinite(self.t0)) or self.t_end < self.t0:
@@ -62,6 +69,8 @@ class SimulationOptions:
             v = getattr(self, name)
             if not (isinstance(v, int) and v >= 1):
                 raise InvalidOptionError(f"{name} must be a positive integer, got {v!r}")
+        if self.record not in RECORD_MODES:
+            raise InvalidOptionError(f"record must be one of {', '.join(RECORD_MODES)}, got {self.record!r}")
         if self.target_invariant not in ("check", "ignore"):
             raise InvalidOptionError(
                 f"target_invariant must be 'check' or 'ignore', got {self.target_invariant!r}"

@@ -34,6 +34,7 @@ simulations; it is there for comparison.
 
 from __future__ import annotations
 
+import bisect
 import itertools
 import math
 import time as _time
@@ -58,6 +59,12 @@ __all__ = ["SOLVE_IVP_METHODS", "SimulationOptions", "simulate"]
 
 #: Flow segments in a row that may end without advancing time before the run is stopped.
 _MAX_STALLS = 50
+
+#: With ``record`` other than ``dense``, one ``solve_ivp`` call takes about this many steps.
+_CHUNK_STEPS = 2000
+
+#: ``progress(t)`` is also called every this many flow evaluations (long segments).
+_PROGRESS_EVERY = 512
 
 
 
@@ -87,9 +94,15 @@ class _Runner:
         self._last_stop = ""
         self._bytes = 0
         self._max_bytes = options.max_memory_mb * 2**20
+        self._chunk_span = span / 1000 if span > 0 else math.inf
+        self._progress_t = options.t0
 
     def _rhs(self, loc: CompiledLocation, t: float, y: FloatArray) -> FloatArray:
         self.stats["rhs_evaluations"] += 1
+        n = self.stats["rhs_evaluations"]
+        if self.progress is not None and n % _PROGRESS_EVERY == 0 and t > self._progress_t:
+            self._progress_t = t
+            self.progress(t)
         try:
             dy = loc.flow(t, y)
         except RunStop:
@@ -187,10 +200,13 @@ class _Runner:
         kwargs: dict[str, Any] = {"rtol": self.opt.rtol, "atol": self.opt.atol, "max_step": max_step}
         if self.opt.first_step is not None:
             kwargs["first_step"] = self.opt.first_step
+        t_bound = self._next_breakpoint(t, y)
+        if self.opt.record != "dense":  # bounded memory: at most ~_CHUNK_STEPS steps a call
+            t_bound = min(t_bound, t + self._chunk_span)
         try:
             sol = scipy.integrate.solve_ivp(
                 fun,
-                (t, self._next_breakpoint(t, y)),
+                (t, t_bound),
                 y,
                 method=self.opt.method,
                 events=fns or None,
@@ -208,6 +224,8 @@ class _Runner:
             raise RunStop("solver_failure", t_fail, f"location {loc.name!r}: solve_ivp failed: {sol.message}")
         t_stop = float(sol.t[-1])
         y_stop = np.array(sol.y[:, -1], dtype=float)
+        if len(sol.t) > 1 and t_stop > t:
+            self._chunk_span = _CHUNK_STEPS * (t_stop - t) / (len(sol.t) - 1)
         fired = [ev.what for ev, te in zip(events, sol.t_events or [], strict=False) if len(te)]
         self._last_stop = ", ".join(fired)
         try:
@@ -254,30 +272,43 @@ class _Runner:
             )
 
     def _append(self, j: int, location: str, ts: FloatArray, ys: FloatArray, dense: Any) -> None:
+        """Record a piece of segment ``j``, thinned as ``record`` asks (``dense``: every solver
+        point and the dense output; ``samples``: the points only; ``jumps``: the end points)."""
         self.stats["segments"] += 1
         ts = np.asarray(ts, dtype=float)
         ys = np.asarray(ys, dtype=float).reshape(len(ts), -1)
+        record = self.opt.record
+        if record != "dense":
+            dense = None
+        if record == "jumps" and len(ts) > 2:
+            ts, ys = ts[[0, -1]], ys[[0, -1]]
         self._count_bytes(ts.nbytes + ys.nbytes + _dense_bytes(dense))
         if self.segments and self.segments[-1].j == j:
             prev = self.segments[-1]
-            prev_dense = prev.dense
-            t_split = prev.t_end
-
-            def merged(tt: float, a: Any = prev_dense, b: Any = dense, ts_: float = t_split) -> FloatArray:
-                return np.asarray((a if tt <= ts_ else b)(tt), dtype=float)
-
             was_point = len(prev.ts) == 1
-            prev.ts = np.concatenate([prev.ts, ts[1:]])
-            prev.ys = np.vstack([prev.ys, ys[1:]])
-            prev.t_end = float(ts[-1])
-            if was_point:
-                prev.dense = dense
+            if record == "jumps":
+                prev.ts = np.array([prev.ts[0], ts[-1]])
+                prev.ys = np.vstack([prev.ys[0], ys[-1]])
             else:
-                prev.dense = merged if (prev_dense is not None and dense is not None) else None
+                prev.ts = np.concatenate([prev.ts, ts[1:]])
+                prev.ys = np.vstack([prev.ys, ys[1:]])
+            if was_point:
+                prev.dense = None if dense is None else PiecewiseDense(prev.t_end, dense)
+            elif isinstance(prev.dense, PiecewiseDense) and dense is not None:
+                prev.dense.append(prev.t_end, dense)
+            else:
+                prev.dense = None
+            prev.t_end = float(ts[-1])
             return
         self.segments.append(
             Segment(
-                j=j, location=location, t_start=float(ts[0]), t_end=float(ts[-1]), ts=ts, ys=ys, dense=dense
+                j=j,
+                location=location,
+                t_start=float(ts[0]),
+                t_end=float(ts[-1]),
+                ts=ts,
+                ys=ys,
+                dense=None if dense is None else PiecewiseDense(float(ts[0]), dense),
             )
         )
 
@@ -402,6 +433,33 @@ class _Runner:
             options=opt.to_dict(),
             stats=dict(self.stats),
         )
+
+
+class PiecewiseDense:
+    """Dense output of a segment integrated in pieces (breakpoints, chunks): ``(t)`` picks the
+    piece that covers ``t`` by bisection."""
+
+    def __init__(self, t_start: float, dense: Any) -> None:
+        self._starts: list[float] = [t_start]
+        self._pieces: list[Any] = [dense]
+
+    def append(self, t_start: float, dense: Any) -> None:
+        self._starts.append(t_start)
+        self._pieces.append(dense)
+
+    def __call__(self, t: Any) -> FloatArray:
+        if np.ndim(t) == 0:
+            i = max(bisect.bisect_left(self._starts, t) - 1, 0)
+            return np.asarray(self._pieces[i](t), dtype=float)
+        ts = np.asarray(t, dtype=float)
+        which = np.maximum(np.searchsorted(self._starts, ts, side="left") - 1, 0)
+        parts = {int(i): np.asarray(self._pieces[int(i)](ts[which == i]), dtype=float)
+                 for i in np.unique(which)}
+        first = next(iter(parts.values()))
+        out = np.empty((first.shape[0], ts.size))
+        for i, values in parts.items():
+            out[:, which == i] = values
+        return out
 
 
 def _dense_bytes(dense: Any) -> int:

@@ -408,6 +408,7 @@ def build_options(sim: SimulationSpec, t_end: float | None = None) -> Simulation
         euler_dt=sim.euler_dt,
         target_invariant=sim.target_invariant,
         max_memory_mb=sim.max_memory_mb,
+        record=sim.record,
     )
 
 

@@ -151,6 +151,9 @@ class SimulationSpec(_Strict):
         default="check",
         description="check: an edge is enabled only if the target invariant holds after the reset",
     )
+    record: Literal["dense", "samples", "jumps"] = Field(
+        default="dense", description="what a run keeps: dense output, solver points, or segment end points"
+    )
     max_memory_mb: PositiveNumber = Field(
         default=512.0, description="stop with cause memory_limit when the recorded trajectory passes this"
     )

@@ -156,7 +156,7 @@ def test_unknown_edge_key_and_simulation_key(tmp_path: Path) -> None:
         "10:76: edges[0].rest: unknown key 'rest'; allowed keys: guard, label, priority, reset, source, "
         "target",
         "12:40: simulation.atl: unknown key 'atl'; allowed keys: atol, euler_dt, event_tol, max_jumps, "
-        "max_memory_mb, max_step, method, rtol, t_end, target_invariant, zeno",
+        "max_memory_mb, max_step, method, record, rtol, t_end, target_invariant, zeno",
     ]
 
 

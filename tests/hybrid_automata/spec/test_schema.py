@@ -28,7 +28,7 @@ def test_schema_is_valid_json_schema_with_every_key() -> None:
     assert schema["then"]["required"] == ["variables", "locations", "initial"]
     assert set(schema["$defs"]["SimulationSpec"]["properties"]) == {
         "t_end", "method", "rtol", "atol", "max_step", "max_jumps", "zeno", "event_tol", "euler_dt",
-        "target_invariant", "max_memory_mb"}
+        "target_invariant", "max_memory_mb", "record"}
     assert set(schema["$defs"]["EdgeSpec"]["properties"]) == {
         "source", "target", "label", "guard", "reset", "priority"}
 
