@@ -12,6 +12,7 @@ from collections.abc import Iterable
 
 __all__ = [
     "DuplicateNameError",
+    "EvaluationError",
     "ExpressionError",
     "ExpressionSyntaxError",
     "FlowMismatchError",
@@ -106,6 +107,21 @@ class UnknownFunctionError(ExpressionError):
 
 class SimulationError(HybridAutomatonError):
     """A simulation could not be set up or continued (not a termination cause)."""
+
+
+class EvaluationError(SimulationError):
+    """An expression cannot be evaluated at a point: division by zero, overflow, a value
+    outside a function's real domain (``log(-1)``, ``acos(2)``), a complex or ``nan`` result.
+
+    ``expression`` is the failing expression as written, ``t`` the time of the point (``None``
+    when the failure does not depend on it), ``reason`` a short description (``"division by
+    zero"``, ``"overflow ..."``, ``"nan"``, ...)."""
+
+    def __init__(self, message: str, *, expression: str = "", t: float | None = None, reason: str = "") -> None:
+        super().__init__(message)
+        self.expression = expression
+        self.t = t
+        self.reason = reason
 
 
 class SpecError(HybridAutomatonError):

@@ -1,22 +1,38 @@
 """Compiled form of an automaton: fast callables for flows, algebraic variables, conditions,
 resets and signals.
 
-Parameters are substituted as numbers and every expression is lambdified once. At run time
-a :class:`Scope` resolves the names an expression uses at one point ``(t, y)`` of one
-location, lazily and with caching: variables, inputs, algebraic variables (explicit,
-implicit or plug-in supplied) and signals.
+Parameters are substituted as numbers. Each location compiles, on first use, one function
+for its whole flow vector and one for the signed functions of all the distinct atoms of its
+outgoing guards and its invariant (:mod:`hybrid_automata.codegen`: sympy ``cse`` and
+``lambdify``; expression inputs and explicit algebraic variables become intermediates of the
+generated code). Names the generated code cannot compute (plug-in signals and algebraic
+variables, callable inputs, implicit algebraic variables) are evaluated once per point and
+passed in. Locations are compiled lazily: :attr:`CompiledAutomaton.locations` compiles a
+location the first time it is looked up.
+
+A :class:`Scope` resolves names one at a time at a point ``(t, y)`` of one location, lazily and
+with caching; it serves the per-expression paths (``value``, ``holds``, ``signal_value``,
+implicit equations) and the externals of the compiled functions.
+
+Arithmetic failures (division by zero, overflow, ``log`` of a negative number, ``acos(2)``,
+complex or ``nan`` results where a condition needs a sign) raise
+:class:`~hybrid_automata.errors.EvaluationError` naming the expression and the point.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+import math
+from collections.abc import Callable, Iterator, Mapping
 from typing import Any
 
 import numpy as np
 import scipy.optimize
+import sympy
 
-from .errors import SimulationError
+from .codegen import ARITHMETIC_ERRORS, Output, VectorFunction, describe_point
+from .errors import EvaluationError, SimulationError
 from .expressions import Atom, Condition, Expression, condition_atoms, evaluate_condition
+from .location_functions import LocationFunctions
 from .model import (
     CallableAlgebraic,
     CallableFlow,
@@ -27,26 +43,53 @@ from .model import (
     Location,
 )
 
-__all__ = ["CompiledAutomaton", "CompiledExpression", "CompiledLocation", "Scope"]
+__all__ = ["CompiledAutomaton", "CompiledExpression", "CompiledLocation", "LazyLocations", "Scope"]
 
 #: Largest residual |g_i(t, x, z)| accepted as a solution of implicit algebraic equations.
 _IMPLICIT_RESIDUAL_TOL = 1e-9
 
+#: Errors a plug-in callable (signal, algebraic variables) may raise on a bad point.
+_PLUGIN_ERRORS: tuple[type[Exception], ...] = (ArithmeticError, ValueError)
+
 
 class CompiledExpression:
-    """An :class:`Expression` with parameters substituted, callable on a :class:`Scope`."""
+    """An :class:`Expression` with parameters substituted, callable on a :class:`Scope`.
 
-    __slots__ = ("args", "constant", "fn", "text")
+    Calling the object evaluates it at one point with real-valued ``math`` semantics and
+    raises :class:`~hybrid_automata.errors.EvaluationError` on an arithmetic failure; the
+    result may still be ``nan`` (e.g. ``inf - inf``): callers that need a sign check it.
+    ``fn`` is the numpy version (the values of ``args`` positionally, floats or arrays)."""
+
+    __slots__ = ("_fn", "_scalar", "_sym", "args", "constant", "text")
 
     def __init__(self, expr: Expression, parameters: Mapping[str, float]) -> None:
         self.text = expr.text
-        self.args, self.fn = expr.compile(parameters)
-        self.constant: float | None = float(self.fn()) if not self.args else None
+        self._sym = expr.substitute(parameters)
+        self.args: tuple[str, ...] = tuple(sorted(str(s) for s in self._sym.free_symbols))
+        self._fn: Callable[..., Any] | None = None
+        self._scalar = VectorFunction([Output("expression", expr.text, self._sym)], self.args)
+        self.constant: float | None = None
+        if not self.args:
+            try:
+                self.constant = self.at(0.0, [])
+            except EvaluationError:
+                pass  # raised again where the expression is evaluated
+
+    @property
+    def fn(self) -> Callable[..., Any]:
+        if self._fn is None:
+            self._fn = sympy.lambdify([sympy.Symbol(a, real=True) for a in self.args], self._sym,
+                                      modules=["numpy"], dummify=True)
+        return self._fn
 
     def __call__(self, scope: Scope) -> float:
         if self.constant is not None:
             return self.constant
-        return float(self.fn(*[scope.get(a) for a in self.args]))
+        return self.at(scope.t, [scope.get(a) for a in self.args])
+
+    def at(self, t: float, values: list[float]) -> float:
+        """Value for the values of :attr:`args` (in order; ``t`` among them if used)."""
+        return float(self._scalar.point(t, values, [])[0])
 
 
 class Scope:
@@ -74,42 +117,56 @@ class Scope:
 
 
 class CompiledLocation:
-    """Runtime view of one location."""
+    """Runtime view of one location.
+
+    Whole-location functions (compiled on first use): :meth:`flow` / :meth:`flow_grid`, and
+    :attr:`atoms` with :meth:`atom_slot`, :meth:`atom_values` and :meth:`atom_values_grid`.
+    """
 
     def __init__(self, owner: CompiledAutomaton, loc: Location) -> None:
         self.owner = owner
         self.location = loc
         self.name = loc.name
-        params = owner.automaton.parameters
-        self._flow_fn: Callable[[float, FloatArray], FloatArray] | None = None
-        self._flow_exprs: list[CompiledExpression] = []
-        if isinstance(loc.flow, CallableFlow):
-            self._flow_fn = loc.flow.fn
-        else:
-            self._flow_exprs = [CompiledExpression(loc.flow[v], params) for v in owner.automaton.variables]
+        self._flow_fn: Callable[[float, FloatArray], FloatArray] | None = (
+            loc.flow.fn if isinstance(loc.flow, CallableFlow) else None
+        )
+        self._callable_alg: CallableAlgebraic | None = (
+            loc.algebraic if isinstance(loc.algebraic, CallableAlgebraic) else None
+        )
+        self._explicit_exprs: Mapping[str, Expression] = (
+            {} if isinstance(loc.algebraic, CallableAlgebraic) else loc.algebraic
+        )
         self._explicit: dict[str, CompiledExpression] = {}
-        self._callable_alg: CallableAlgebraic | None = None
-        if isinstance(loc.algebraic, CallableAlgebraic):
-            self._callable_alg = loc.algebraic
-        else:
-            self._explicit = {z: CompiledExpression(e, params) for z, e in loc.algebraic.items()}
         self._implicit = loc.implicit
-        self._implicit_res: list[CompiledExpression] = []
-        self._implicit_guess: FloatArray = np.zeros(0)
-        if loc.implicit is not None:
-            self._implicit_res = [CompiledExpression(r, params) for r in loc.implicit.residuals]
-            self._implicit_guess = np.array(loc.implicit.guess, dtype=float)
+        self._implicit_res: list[CompiledExpression] | None = None
+        self._implicit_guess: FloatArray = (
+            np.array(loc.implicit.guess, dtype=float) if loc.implicit is not None else np.zeros(0)
+        )
         self.invariant = loc.invariant
         self.invariant_atoms = condition_atoms(loc.invariant)
         self.edges: list[tuple[int, Edge]] = list(owner.automaton.outgoing(loc.name))
+        self._functions: LocationFunctions | None = None
+
+    @property
+    def functions(self) -> LocationFunctions:
+        """The compiled whole-location functions (built on first use)."""
+        if self._functions is None:
+            self._functions = LocationFunctions(self)
+        return self._functions
 
     # -- names ----------------------------------------------------------------------------
     def resolve(self, name: str, scope: Scope) -> float:
-        if name in self._explicit:
-            return self._explicit[name](scope)
+        expr = self._explicit_exprs.get(name)
+        if expr is not None:
+            ce = self._explicit.get(name)
+            if ce is None:
+                ce = self._explicit[name] = CompiledExpression(expr, self.owner.automaton.parameters)
+            return ce(scope)
         if self._callable_alg is not None and name in self._callable_alg.names:
-            values = np.asarray(self._callable_alg.fn(scope.t, scope.y), dtype=float)
-            for n, v in zip(self._callable_alg.names, values, strict=True):
+            alg = self._callable_alg
+            values = self._call_plugin(alg.description, lambda: alg.fn(scope.t, scope.y), scope)
+            values = np.asarray(values, dtype=float)
+            for n, v in zip(alg.names, values, strict=True):
                 scope._cache[n] = float(v)
             return scope._cache[name]
         if self._implicit is not None and name in self._implicit.unknowns:
@@ -117,26 +174,49 @@ class CompiledLocation:
             return scope._cache[name]
         inp = self.owner.inputs.get(name)
         if inp is not None:
-            return inp(scope.t)
+            return self._call_plugin(f"input {name!r}", lambda: inp(scope.t), scope)
         sig = self.owner.signals.get(name)
         if sig is not None:
-            return float(sig(scope.t, scope.y, self.name))
+            return self._call_plugin(f"signal {name!r}", lambda: sig(scope.t, scope.y, self.name), scope)
         raise SimulationError(f"location {self.name!r}: cannot resolve name {name!r}")
+
+    def _call_plugin(self, what: str, call: Callable[[], Any], scope: Scope) -> Any:
+        """Call a plug-in callable; its arithmetic failures become an EvaluationError."""
+        try:
+            value = call()
+            return value if isinstance(value, np.ndarray | list | tuple) else float(value)
+        except (*_PLUGIN_ERRORS, TypeError) as exc:
+            if isinstance(exc, TypeError) and "complex" not in str(exc):
+                raise
+            point = describe_point(scope.t, [])
+            raise EvaluationError(
+                f"location {self.name!r}: {what} cannot be evaluated at {point}: {type(exc).__name__}: {exc}",
+                expression=what,
+                t=scope.t,
+                reason=type(exc).__name__,
+            ) from exc
 
     def _solve_implicit(self, scope: Scope) -> None:
         assert self._implicit is not None
-        unknowns = self._implicit.unknowns
+        imp = self._implicit
+        unknowns = imp.unknowns
+        if self._implicit_res is None:
+            self._implicit_res = [CompiledExpression(r, self.owner.automaton.parameters) for r in imp.residuals]
+        residuals = self._implicit_res
 
         def residual(z: FloatArray) -> FloatArray:
             sub = Scope(self, scope.t, scope.y)
             sub._cache.update(scope._cache)
             for n, v in zip(unknowns, z, strict=True):
                 sub._cache[n] = float(v)
-            return np.array([r(sub) for r in self._implicit_res])
+            try:
+                return np.array([r(sub) for r in residuals])
+            except EvaluationError:
+                return np.full(len(residuals), np.nan)
 
         # Judge a solve by its residual, not by ``success``: MINPACK may report success at a
         # non-root (a minimum of |g|) and failure at an exact root; retry from the model's guess.
-        for guess in (self._implicit_guess, np.array(self._implicit.guess, dtype=float)):
+        for guess in (self._implicit_guess, np.array(imp.guess, dtype=float)):
             sol = scipy.optimize.root(residual, guess, method="hybr", tol=1e-12)
             fun = np.asarray(sol.fun, dtype=float)
             if np.all(np.isfinite(sol.x)) and np.all(np.abs(fun) <= _IMPLICIT_RESIDUAL_TOL):
@@ -151,56 +231,140 @@ class CompiledLocation:
         for n, v in zip(unknowns, sol.x, strict=True):
             scope._cache[n] = float(v)
 
+    def external_values(self, names: tuple[str, ...], t: float, y: FloatArray) -> list[float]:
+        """Values of ``names`` (signals, plug-in or implicit algebraic variables, callable
+        inputs) at one point, each plug-in callable called once."""
+        scope = Scope(self, t, y)
+        return [scope.get(n) for n in names]
+
     # -- activities -----------------------------------------------------------------------
     def flow(self, t: float, y: FloatArray) -> FloatArray:
-        """``dy/dt`` at ``(t, y)``."""
+        """``dy/dt`` at ``(t, y)``: one compiled call for the whole vector."""
         if self._flow_fn is not None:
             return np.asarray(self._flow_fn(t, y), dtype=float)
-        scope = Scope(self, t, y)
-        return np.array([f(scope) for f in self._flow_exprs], dtype=float)
+        return self.functions.flow(float(t), y)
+
+    def flow_grid(self, ts: FloatArray, Y: FloatArray) -> FloatArray:
+        """``dy/dt`` at every column: ``ts`` of shape ``(n,)``, ``Y`` of ``(n_vars, n)``;
+        returns ``(n_vars, n)``."""
+        if self._flow_fn is not None:
+            ts = np.asarray(ts, dtype=float)
+            out = np.empty((len(self.owner.automaton.variables), ts.shape[0]))
+            for j in range(ts.shape[0]):
+                out[:, j] = self.flow(float(ts[j]), np.ascontiguousarray(Y[:, j]))
+            return out
+        return self.functions.flow_grid(ts, Y)
+
+    @property
+    def atoms(self) -> tuple[Atom, ...]:
+        """The distinct atoms of the outgoing guards (in firing order, then order of
+        appearance) and of the invariant. Atoms with equal kind and equal signed function
+        (parameters substituted) share one entry."""
+        return self.functions.atoms
+
+    def atom_slot(self, atom: Atom) -> int:
+        """Index in :attr:`atoms` (and in :meth:`atom_values`) of any atom of the location's
+        guards and invariant, or of an atom equal to one of them (same kind and signed
+        function); :class:`KeyError` otherwise."""
+        return self.functions.atom_slot(atom)
+
+    def atom_values(self, t: float, y: FloatArray) -> FloatArray:
+        """Signed functions of all :attr:`atoms` at ``(t, y)``, shape ``(n_atoms,)``; read-only
+        (the last point is memoised). ``nan`` raises EvaluationError; ``±inf`` is kept."""
+        return self.functions.atom_values(float(t), y)
+
+    def atom_values_grid(self, ts: FloatArray, Y: FloatArray) -> FloatArray:
+        """Signed functions of all :attr:`atoms` at every column: ``ts`` of shape ``(n,)``, ``Y``
+        of ``(n_vars, n)``; returns ``(n_atoms, n)``, equal to :meth:`atom_values` per column
+        up to rounding of numpy's elementary functions."""
+        return self.functions.atom_values_grid(ts, Y)
 
     def value(self, expr: CompiledExpression, t: float, y: FloatArray) -> float:
         return expr(Scope(self, t, y))
 
     def atom_value(self, atom: Atom, t: float, y: FloatArray, scope: Scope | None = None) -> float:
-        """The signed function ``s`` of ``atom`` at ``(t, y)``."""
-        fn = self.owner.atom_fn(atom)
-        return fn(scope if scope is not None else Scope(self, t, y))
+        """The signed function ``s`` of ``atom`` at ``(t, y)``; EvaluationError if ``nan``.
+
+        Without ``scope``, an atom of this location is read from :meth:`atom_values` (all
+        atoms at once, memoised on the last point)."""
+        if scope is None:
+            slot = self.functions.find_slot(atom)
+            if slot is not None:
+                return float(self.functions.atom_values(float(t), y)[slot])
+            scope = Scope(self, t, y)
+        value = self.owner.atom_fn(atom)(scope)
+        if math.isnan(value):
+            raise self.functions.nan_error(atom.text, scope.t, atom.s.names, scope)
+        return value
 
     def algebraic_values(self, t: float, y: FloatArray) -> dict[str, float]:
         scope = Scope(self, t, y)
         return {z: scope.get(z) for z in self.location.algebraic_names}
 
 
+class LazyLocations(Mapping[str, CompiledLocation]):
+    """``name -> CompiledLocation``, compiling a location the first time it is looked up.
+
+    ``source`` maps names to the model's :class:`Location` objects (a plain dict, or any
+    mapping that builds locations on demand); iteration and ``len`` do not compile."""
+
+    def __init__(self, owner: CompiledAutomaton, source: Mapping[str, Location]) -> None:
+        self._owner = owner
+        self._source = source
+        self._compiled: dict[str, CompiledLocation] = {}
+
+    def __getitem__(self, name: str) -> CompiledLocation:
+        loc = self._compiled.get(name)
+        if loc is None:
+            loc = self._compiled[name] = CompiledLocation(self._owner, self._source[name])
+        return loc
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._source
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._source)
+
+    def __len__(self) -> int:
+        return len(self._source)
+
+    @property
+    def compiled(self) -> tuple[str, ...]:
+        """Names of the locations compiled so far, in order of first use."""
+        return tuple(self._compiled)
+
+
 class CompiledAutomaton:
-    """Compiles every expression of ``automaton`` once."""
+    """Compiled callables of ``automaton``; each location is compiled on first use."""
 
     def __init__(self, automaton: HybridAutomaton) -> None:
         self.automaton = automaton
         params = automaton.parameters
         self.var_index: dict[str, int] = {v: i for i, v in enumerate(automaton.variables)}
         self.inputs: dict[str, Callable[[float], float]] = {}
+        #: Inputs given as expressions of ``t``: inlined into the compiled location functions.
+        self.input_definitions: dict[str, sympy.Expr] = {}
         for w in automaton.inputs:
             if isinstance(w.value, Expression):
                 ce = CompiledExpression(w.value, params)
                 self.inputs[w.name] = _input_from_expression(ce)
+                self.input_definitions[w.name] = w.value.substitute(params)
             else:
                 self.inputs[w.name] = w.value
         self.signals: dict[str, Callable[[float, FloatArray, str], float]] = {
             s.name: s.fn for s in automaton.signals
         }
-        self._atom_fns: dict[int, CompiledExpression] = {}
-        self.locations: dict[str, CompiledLocation] = {}
-        for loc in automaton.locations:
-            self.locations[loc.name] = CompiledLocation(self, loc)
-        self._resets: dict[int, Any] = {}
+        self._atom_fns: dict[tuple[str, sympy.Expr], CompiledExpression] = {}
+        self._expr_fns: dict[sympy.Expr, CompiledExpression] = {}
+        self.locations: LazyLocations = LazyLocations(self, {loc.name: loc for loc in automaton.locations})
+        self._resets: dict[int, tuple[tuple[int, ...], VectorFunction]] = {}
 
     def atom_fn(self, atom: Atom) -> CompiledExpression:
-        key = id(atom.s)
+        """The compiled signed function of ``atom`` (shared by equal signed functions)."""
+        key = (atom.text, atom.s.sym)
         fn = self._atom_fns.get(key)
         if fn is None:
-            fn = CompiledExpression(atom.s, self.automaton.parameters)
-            self._atom_fns[key] = fn
+            fn = self._atom_fns[key] = CompiledExpression(atom.s, self.automaton.parameters)
         return fn
 
     def apply_reset(self, edge_index: int, t: float, y: FloatArray) -> FloatArray:
@@ -215,20 +379,25 @@ class CompiledAutomaton:
                 )
             return out
         compiled = self._resets.get(edge_index)
+        source = self.locations[edge.source]
         if compiled is None:
-            compiled = [
-                (self.var_index[v], CompiledExpression(e, self.automaton.parameters))
-                for v, e in edge.reset.items()
-            ]
-            self._resets[edge_index] = compiled
-        scope = Scope(self.locations[edge.source], t, y)
-        new = y.copy()
-        for idx, expr in compiled:
-            new[idx] = expr(scope)
+            compiled = self._resets[edge_index] = (
+                tuple(self.var_index[v] for v in edge.reset),
+                source.functions.vector(
+                    [Output(f"reset of {v!r}", e.text, e.substitute(self.automaton.parameters))
+                     for v, e in edge.reset.items()],
+                    f"edge {edge_index} ({edge.source} -> {edge.target})",
+                ),
+            )
+        indices, fn = compiled
+        new = np.array(y, dtype=float)
+        if indices:
+            new[list(indices)] = source.functions.evaluate(fn, float(t), y)
         return new
 
     def holds(self, location: str, cond: Condition, t: float, y: FloatArray, tol: float = 0.0) -> bool:
-        """Whether ``cond`` holds at ``(t, y)`` in ``location`` (boundary widened by ``tol``)."""
+        """Whether ``cond`` holds at ``(t, y)`` in ``location`` (boundary widened by ``tol``).
+        A ``nan`` atom value raises EvaluationError rather than counting as false."""
         loc = self.locations[location]
         scope = Scope(loc, t, y)
         return evaluate_condition(cond, lambda a: a.holds(loc.atom_value(a, t, y, scope), tol))
@@ -238,12 +407,17 @@ class CompiledAutomaton:
         return Scope(self.locations[location], t, y).get(name)
 
     def evaluate(self, expr: Expression, t: float, y: FloatArray, location: str) -> float:
-        ce = CompiledExpression(expr, self.automaton.parameters)
+        ce = self._expr_fns.get(expr.sym)
+        if ce is None:
+            ce = self._expr_fns[expr.sym] = CompiledExpression(expr, self.automaton.parameters)
         return ce(Scope(self.locations[location], t, y))
 
 
 def _input_from_expression(ce: CompiledExpression) -> Callable[[float], float]:
     def value(t: float) -> float:
-        return float(ce.fn(*[t for _ in ce.args])) if ce.args else float(ce.constant or 0.0)
+        return ce.at(t, [t for _ in ce.args]) if ce.args else float(ce.constant or 0.0)
 
     return value
+
+
+__all__ += ["ARITHMETIC_ERRORS"]

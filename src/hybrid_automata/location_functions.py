@@ -1,0 +1,183 @@
+"""The compiled whole-location functions of one location: its flow vector and the signed
+functions of the distinct atoms of its outgoing guards and invariant, at one point or over a
+grid (see :mod:`hybrid_automata.codegen`).
+
+Atoms are de-duplicated on their kind and their signed function with the parameters
+substituted (sympy's structural equality): ``x <= high`` in a guard and ``x <= 22`` in the
+invariant with ``high = 22`` are one entry. Expression inputs and explicit algebraic
+variables are intermediates of the generated code (each computed once per point, only when
+used); plug-in signals and algebraic variables, callable inputs and implicit algebraic
+variables are *externals*, evaluated once per point through a
+:class:`~hybrid_automata.runtime.Scope` and passed in.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+import sympy
+
+from .codegen import Output, VectorFunction, describe_point
+from .errors import EvaluationError
+from .expressions import Atom, condition_atoms
+from .model import FloatArray
+
+if TYPE_CHECKING:
+    from .runtime import CompiledLocation, Scope
+
+__all__ = ["LocationFunctions"]
+
+
+def _as_list(y: FloatArray | Sequence[float]) -> list[float]:
+    if isinstance(y, np.ndarray):
+        out: list[float] = y.tolist()
+        return out
+    return [float(v) for v in y]
+
+
+class LocationFunctions:
+    """Flow and atom functions of ``loc`` (a :class:`~hybrid_automata.runtime.CompiledLocation`
+    whose flow is given by expressions, or by a plug-in callable for the atoms only)."""
+
+    def __init__(self, loc: CompiledLocation) -> None:
+        self.loc = loc
+        owner = loc.owner
+        model = owner.automaton
+        self.variables: tuple[str, ...] = model.variables
+        self.parameters = model.parameters
+        self.where = f"location {loc.name!r}"
+        self.definitions: list[tuple[str, sympy.Expr]] = list(owner.input_definitions.items())
+        self.definitions += [(z, e.substitute(self.parameters)) for z, e in loc._explicit_exprs.items()]
+        self._flow: VectorFunction | None = None
+        # -- atoms: distinct (kind, signed function) in order of first appearance ---------
+        atoms: list[Atom] = []
+        self._atom_syms: list[sympy.Expr] = []
+        self._slot_by_key: dict[tuple[str, sympy.Expr], int] = {}
+        self._slot_by_id: dict[int, int] = {}
+        for cond in [e.guard for _, e in loc.edges] + [loc.invariant]:
+            for atom in condition_atoms(cond):
+                if id(atom) in self._slot_by_id:
+                    continue
+                sym = atom.s.substitute(self.parameters)
+                key = (atom.kind, sym)
+                slot = self._slot_by_key.get(key)
+                if slot is None:
+                    slot = self._slot_by_key[key] = len(atoms)
+                    atoms.append(atom)
+                    self._atom_syms.append(sym)
+                self._slot_by_id[id(atom)] = slot
+        self.atoms: tuple[Atom, ...] = tuple(atoms)
+        self._atoms_fn: VectorFunction | None = None
+        self._memo_t = math.nan
+        self._memo_y = b""
+        self._memo_values = np.zeros(0)
+
+    # -- building -------------------------------------------------------------------------
+    def vector(self, outputs: Sequence[Output], where: str | None = None) -> VectorFunction:
+        """``outputs`` compiled over this location's names (variables, definitions, externals)."""
+        return VectorFunction(outputs, self.variables, self.definitions, self.where if where is None else where)
+
+    @property
+    def flow_function(self) -> VectorFunction:
+        if self._flow is None:
+            flow = self.loc.location.flow
+            assert not callable(getattr(flow, "fn", None)), "plug-in flows are not compiled"
+            self._flow = self.vector(
+                [
+                    Output(f"flow of {v!r}", flow[v].text, flow[v].substitute(self.parameters))  # type: ignore[index]
+                    for v in self.variables
+                ]
+            )
+        return self._flow
+
+    @property
+    def atoms_function(self) -> VectorFunction:
+        if self._atoms_fn is None:
+            self._atoms_fn = self.vector(
+                [Output(f"condition {a.text!r}", a.text, sym) for a, sym in zip(self.atoms, self._atom_syms,
+                                                                                strict=True)]
+            )
+        return self._atoms_fn
+
+    # -- evaluation -----------------------------------------------------------------------
+    def evaluate(self, fn: VectorFunction, t: float, y: FloatArray) -> FloatArray:
+        """Outputs of ``fn`` at one point, as a float array."""
+        ext = self.loc.external_values(fn.externals, t, y) if fn.externals else ()
+        return np.array(fn.point(t, _as_list(y), ext), dtype=float)
+
+    def evaluate_grid(self, fn: VectorFunction, ts: FloatArray, Y: FloatArray) -> FloatArray:
+        """Outputs of ``fn`` over a grid, shape ``(fn.size, n)``."""
+        ts = np.asarray(ts, dtype=float).reshape(-1)
+        Y = np.asarray(Y, dtype=float).reshape(len(self.variables), ts.shape[0])
+        ext: list[FloatArray] | None = None
+        if fn.externals:
+            cols = [self.loc.external_values(fn.externals, float(tt), np.ascontiguousarray(Y[:, j]))
+                    for j, tt in enumerate(ts)]
+            ext = list(np.array(cols, dtype=float).reshape(ts.shape[0], len(fn.externals)).T)
+        return fn.grid_values(ts, Y, ext)
+
+    def flow(self, t: float, y: FloatArray) -> FloatArray:
+        return self.evaluate(self.flow_function, t, y)
+
+    def flow_grid(self, ts: FloatArray, Y: FloatArray) -> FloatArray:
+        return self.evaluate_grid(self.flow_function, ts, Y)
+
+    def atom_values(self, t: float, y: FloatArray) -> FloatArray:
+        yb = y.tobytes() if isinstance(y, np.ndarray) else np.asarray(y, dtype=float).tobytes()
+        if t == self._memo_t and yb == self._memo_y:
+            return self._memo_values
+        fn = self.atoms_function
+        values = self.evaluate(fn, t, y)
+        if fn.size and math.isnan(float(values.sum())):
+            self._check_nan(values, t, y)
+        values.flags.writeable = False
+        self._memo_t, self._memo_y, self._memo_values = t, yb, values
+        return values
+
+    def atom_values_grid(self, ts: FloatArray, Y: FloatArray) -> FloatArray:
+        values = self.evaluate_grid(self.atoms_function, ts, Y)
+        if values.size and np.isnan(values).any():
+            j = int(np.flatnonzero(np.isnan(values).any(axis=0))[0])
+            ts_ = np.asarray(ts, dtype=float).reshape(-1)
+            self._check_nan(values[:, j], float(ts_[j]), np.asarray(Y, dtype=float)[:, j])
+        return values
+
+    # -- slots and errors -----------------------------------------------------------------
+    def find_slot(self, atom: Atom) -> int | None:
+        slot = self._slot_by_id.get(id(atom))
+        if slot is None:
+            slot = self._slot_by_key.get((atom.kind, atom.s.substitute(self.parameters)))
+        return slot
+
+    def atom_slot(self, atom: Atom) -> int:
+        slot = self.find_slot(atom)
+        if slot is None:
+            raise KeyError(f"{self.where}: {atom.text!r} is not an atom of its guards or invariant")
+        return slot
+
+    def _check_nan(self, values: FloatArray, t: float, y: FloatArray) -> None:
+        for k, v in enumerate(values):
+            if math.isnan(float(v)):
+                from .runtime import Scope
+
+                atom = self.atoms[k]
+                raise self.nan_error(atom.text, t, atom.s.names, Scope(self.loc, t, np.asarray(y, dtype=float)))
+
+    def nan_error(self, text: str, t: float, names: frozenset[str], scope: Scope) -> EvaluationError:
+        """The error for a condition whose signed function is ``nan`` at a point."""
+        shown: list[tuple[str, float]] = []
+        for n in sorted(names - {"t"}):
+            try:
+                shown.append((n, scope.get(n)))
+            except EvaluationError:
+                continue
+        point = describe_point(t, shown)
+        return EvaluationError(
+            f"{self.where}: condition {text!r} cannot be decided at {point}: its value is nan",
+            expression=text,
+            t=t,
+            reason="nan",
+        )
