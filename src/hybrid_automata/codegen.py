@@ -23,6 +23,7 @@ the user wrote it) and the point.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -34,13 +35,13 @@ from sympy.printing.pycode import PythonCodePrinter
 
 from .errors import EvaluationError
 
-__all__ = ["Output", "VectorFunction", "describe_point"]
+__all__ = ["Output", "VectorFunction", "compile_vector", "describe_point"]
 
 #: Exceptions that an expression of the language can raise on real numbers.
 ARITHMETIC_ERRORS: tuple[type[Exception], ...] = (ArithmeticError, ValueError, TypeError)
 
 
-class _RealPrinter(PythonCodePrinter):  # type: ignore[misc]
+class _RealPrinter(PythonCodePrinter):
     """Python/``math`` code with real-only powers: a non-integer power is ``math.pow``, which
     raises on a negative base where Python's ``**`` would return a complex number."""
 
@@ -54,7 +55,12 @@ class _RealPrinter(PythonCodePrinter):  # type: ignore[misc]
 def _real_printer() -> _RealPrinter:
     # The settings lambdify gives its own printers: names as in the module namespace.
     return _RealPrinter(
-        {"fully_qualified_modules": False, "inline": True, "allow_unknown_functions": True, "user_functions": {}}
+        {
+            "fully_qualified_modules": False,
+            "inline": True,
+            "allow_unknown_functions": True,
+            "user_functions": {},
+        }
     )
 
 
@@ -170,7 +176,7 @@ class VectorFunction:
         self._point: Callable[..., Any] = _lambdify_math(args, reduced, cse=lambda _e: (repl, reduced))
         self._grid_fn: Callable[..., Any] | None = None
         self._grid_cse = (repl, reduced)
-        self._diagnostics: list[tuple[str, str, Callable[..., Any]]] | None = None
+        self._diagnostics: list[tuple[str, str, frozenset[str], Callable[..., Any]]] | None = None
 
     # -- construction -------------------------------------------------------------------
     def _check_defined(self) -> None:
@@ -222,7 +228,10 @@ class VectorFunction:
         if self._grid_fn is None:
             repl, reduced = self._grid_cse
             self._grid_fn = sympy.lambdify(
-                [self._t, self._ys, self._es], reduced, modules=["numpy"], cse=lambda _e: (repl, reduced),
+                [self._t, self._ys, self._es],
+                reduced,
+                modules=["numpy"],
+                cse=lambda _e: (repl, reduced),
                 docstring_limit=0,
             )
         with np.errstate(all="ignore"):
@@ -260,7 +269,9 @@ class VectorFunction:
         return out
 
     # -- errors -------------------------------------------------------------------------
-    def diagnose(self, t: float, y: Sequence[float], ext: Sequence[float], exc: BaseException) -> EvaluationError:
+    def diagnose(
+        self, t: float, y: Sequence[float], ext: Sequence[float], exc: BaseException
+    ) -> EvaluationError:
         """The error of a failed evaluation, naming the first definition or output that fails
         and the values of the names it uses."""
         if self._diagnostics is None:
@@ -278,22 +289,44 @@ class VectorFunction:
         for k, (label, text, names, fn) in enumerate(self._diagnostics):
             try:
                 value = float(fn(t, y, ext, zvals))
-            except ARITHMETIC_ERRORS as err:
-                failing = (label, text, names, err)
+            except ARITHMETIC_ERRORS as failure:
+                failing = (label, text, names, failure)
                 break
             if k < len(zvals):
                 zvals[k] = value
         if failing is None:  # pragma: no cover - the fused function failed, so one part does
             failing = ("expression", "?", frozenset(), exc)
-        label, text, names, err = failing
+        label, text, names, cause = failing
         known = dict(zip(self.variables, y, strict=True))
         known.update(zip(self.externals, ext, strict=True))
         known.update(zip((n for n, _ in self.definitions), zvals, strict=True))
         point = describe_point(t, [(n, float(known[n])) for n in sorted(names) if n in known])
         prefix = f"{self.where}: " if self.where else ""
         return EvaluationError(
-            f"{prefix}{label}: expression {text!r} cannot be evaluated at {point}: {_reason(err)}",
+            f"{prefix}{label}: expression {text!r} cannot be evaluated at {point}: {_reason(cause)}",
             expression=text,
             t=t,
-            reason=_reason(err),
+            reason=_reason(cause),
         )
+
+
+@functools.lru_cache(maxsize=1024)
+def _compile_cached(
+    outputs: tuple[Output, ...],
+    variables: tuple[str, ...],
+    definitions: tuple[tuple[str, sympy.Expr], ...],
+    where: str,
+) -> VectorFunction:
+    return VectorFunction(outputs, variables, definitions, where)
+
+
+def compile_vector(
+    outputs: Sequence[Output],
+    variables: Sequence[str],
+    definitions: Sequence[tuple[str, sympy.Expr]] = (),
+    where: str = "",
+) -> VectorFunction:
+    """A :class:`VectorFunction`, shared by every request with equal outputs, variables,
+    definitions and context (a bounded process-wide cache: repeated runs of one model, or
+    models that differ elsewhere, compile each function once)."""
+    return _compile_cached(tuple(outputs), tuple(variables), tuple(definitions), where)

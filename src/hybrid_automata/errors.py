@@ -117,7 +117,9 @@ class EvaluationError(SimulationError):
     when the failure does not depend on it), ``reason`` a short description (``"division by
     zero"``, ``"overflow ..."``, ``"nan"``, ...)."""
 
-    def __init__(self, message: str, *, expression: str = "", t: float | None = None, reason: str = "") -> None:
+    def __init__(
+        self, message: str, *, expression: str = "", t: float | None = None, reason: str = ""
+    ) -> None:
         super().__init__(message)
         self.expression = expression
         self.t = t

@@ -3,9 +3,9 @@ functions of the distinct atoms of its outgoing guards and invariant, at one poi
 grid (see :mod:`hybrid_automata.codegen`).
 
 Atoms are de-duplicated on their kind and their signed function with the parameters
-substituted (sympy's structural equality): ``x <= high`` in a guard and ``x <= 22`` in the
-invariant with ``high = 22`` are one entry. Expression inputs and explicit algebraic
-variables are intermediates of the generated code (each computed once per point, only when
+substituted (sympy's structural equality, numbers compared as floats): ``x <= high`` in a
+guard and ``x <= 22`` in the invariant with ``high = 22`` are one entry. Expression inputs and
+explicit algebraic variables are intermediates of the generated code (each computed once per point, only when
 used); plug-in signals and algebraic variables, callable inputs and implicit algebraic
 variables are *externals*, evaluated once per point through a
 :class:`~hybrid_automata.runtime.Scope` and passed in.
@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import sympy
 
-from .codegen import Output, VectorFunction, describe_point
+from .codegen import Output, VectorFunction, compile_vector, describe_point
 from .errors import EvaluationError
 from .expressions import Atom, condition_atoms
 from .model import FloatArray
@@ -36,6 +36,12 @@ def _as_list(y: FloatArray | Sequence[float]) -> list[float]:
         out: list[float] = y.tolist()
         return out
     return [float(v) for v in y]
+
+
+def _normal_form(sym: sympy.Expr) -> sympy.Expr:
+    """``sym`` with its numbers as floats (exponents kept), so that ``x - 2`` and ``x - high``
+    with ``high = 2.0`` compare equal."""
+    return sympy.nfloat(sym, exponent=False)
 
 
 class LocationFunctions:
@@ -62,7 +68,7 @@ class LocationFunctions:
                 if id(atom) in self._slot_by_id:
                     continue
                 sym = atom.s.substitute(self.parameters)
-                key = (atom.kind, sym)
+                key = (atom.kind, _normal_form(sym))
                 slot = self._slot_by_key.get(key)
                 if slot is None:
                     slot = self._slot_by_key[key] = len(atoms)
@@ -74,11 +80,14 @@ class LocationFunctions:
         self._memo_t = math.nan
         self._memo_y = b""
         self._memo_values = np.zeros(0)
+        self._memo_list: list[float] = []
 
     # -- building -------------------------------------------------------------------------
     def vector(self, outputs: Sequence[Output], where: str | None = None) -> VectorFunction:
         """``outputs`` compiled over this location's names (variables, definitions, externals)."""
-        return VectorFunction(outputs, self.variables, self.definitions, self.where if where is None else where)
+        return compile_vector(
+            outputs, self.variables, self.definitions, self.where if where is None else where
+        )
 
     @property
     def flow_function(self) -> VectorFunction:
@@ -97,8 +106,10 @@ class LocationFunctions:
     def atoms_function(self) -> VectorFunction:
         if self._atoms_fn is None:
             self._atoms_fn = self.vector(
-                [Output(f"condition {a.text!r}", a.text, sym) for a, sym in zip(self.atoms, self._atom_syms,
-                                                                                strict=True)]
+                [
+                    Output(f"condition {a.text!r}", a.text, sym)
+                    for a, sym in zip(self.atoms, self._atom_syms, strict=True)
+                ]
             )
         return self._atoms_fn
 
@@ -114,8 +125,10 @@ class LocationFunctions:
         Y = np.asarray(Y, dtype=float).reshape(len(self.variables), ts.shape[0])
         ext: list[FloatArray] | None = None
         if fn.externals:
-            cols = [self.loc.external_values(fn.externals, float(tt), np.ascontiguousarray(Y[:, j]))
-                    for j, tt in enumerate(ts)]
+            cols = [
+                self.loc.external_values(fn.externals, float(tt), np.ascontiguousarray(Y[:, j]))
+                for j, tt in enumerate(ts)
+            ]
             ext = list(np.array(cols, dtype=float).reshape(ts.shape[0], len(fn.externals)).T)
         return fn.grid_values(ts, Y, ext)
 
@@ -130,26 +143,36 @@ class LocationFunctions:
         if t == self._memo_t and yb == self._memo_y:
             return self._memo_values
         fn = self.atoms_function
-        values = self.evaluate(fn, t, y)
-        if fn.size and math.isnan(float(values.sum())):
-            self._check_nan(values, t, y)
+        ext = self.loc.external_values(fn.externals, t, y) if fn.externals else ()
+        vals = fn.point(t, _as_list(y), ext)
+        total = sum(vals)
+        if total != total:  # a nan (or inf - inf): find out which
+            self._check_nan(vals, t, y)
+        values = np.array(vals, dtype=float)
         values.flags.writeable = False
-        self._memo_t, self._memo_y, self._memo_values = t, yb, values
+        self._memo_t, self._memo_y, self._memo_values, self._memo_list = t, yb, values, vals
         return values
+
+    def atom_value(self, slot: int, t: float, y: FloatArray) -> float:
+        """One entry of :meth:`atom_values` (memoised on the last point)."""
+        yb = y.tobytes() if isinstance(y, np.ndarray) else np.asarray(y, dtype=float).tobytes()
+        if t != self._memo_t or yb != self._memo_y:
+            self.atom_values(t, y)
+        return float(self._memo_list[slot])
 
     def atom_values_grid(self, ts: FloatArray, Y: FloatArray) -> FloatArray:
         values = self.evaluate_grid(self.atoms_function, ts, Y)
         if values.size and np.isnan(values).any():
             j = int(np.flatnonzero(np.isnan(values).any(axis=0))[0])
             ts_ = np.asarray(ts, dtype=float).reshape(-1)
-            self._check_nan(values[:, j], float(ts_[j]), np.asarray(Y, dtype=float)[:, j])
+            self._check_nan(values[:, j].tolist(), float(ts_[j]), np.asarray(Y, dtype=float)[:, j])
         return values
 
     # -- slots and errors -----------------------------------------------------------------
     def find_slot(self, atom: Atom) -> int | None:
         slot = self._slot_by_id.get(id(atom))
         if slot is None:
-            slot = self._slot_by_key.get((atom.kind, atom.s.substitute(self.parameters)))
+            slot = self._slot_by_key.get((atom.kind, _normal_form(atom.s.substitute(self.parameters))))
         return slot
 
     def atom_slot(self, atom: Atom) -> int:
@@ -158,13 +181,15 @@ class LocationFunctions:
             raise KeyError(f"{self.where}: {atom.text!r} is not an atom of its guards or invariant")
         return slot
 
-    def _check_nan(self, values: FloatArray, t: float, y: FloatArray) -> None:
+    def _check_nan(self, values: Sequence[float], t: float, y: FloatArray) -> None:
         for k, v in enumerate(values):
             if math.isnan(float(v)):
                 from .runtime import Scope
 
                 atom = self.atoms[k]
-                raise self.nan_error(atom.text, t, atom.s.names, Scope(self.loc, t, np.asarray(y, dtype=float)))
+                raise self.nan_error(
+                    atom.text, t, atom.s.names, Scope(self.loc, t, np.asarray(y, dtype=float))
+                )
 
     def nan_error(self, text: str, t: float, names: frozenset[str], scope: Scope) -> EvaluationError:
         """The error for a condition whose signed function is ``nan`` at a point."""

@@ -21,6 +21,7 @@ complex or ``nan`` results where a condition needs a sign) raise
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Callable, Iterator, Mapping
 from typing import Any
@@ -29,7 +30,7 @@ import numpy as np
 import scipy.optimize
 import sympy
 
-from .codegen import ARITHMETIC_ERRORS, Output, VectorFunction, describe_point
+from .codegen import Output, VectorFunction, compile_vector, describe_point
 from .errors import EvaluationError, SimulationError
 from .expressions import Atom, Condition, Expression, condition_atoms, evaluate_condition
 from .location_functions import LocationFunctions
@@ -48,8 +49,9 @@ __all__ = ["CompiledAutomaton", "CompiledExpression", "CompiledLocation", "LazyL
 #: Largest residual |g_i(t, x, z)| accepted as a solution of implicit algebraic equations.
 _IMPLICIT_RESIDUAL_TOL = 1e-9
 
-#: Errors a plug-in callable (signal, algebraic variables) may raise on a bad point.
-_PLUGIN_ERRORS: tuple[type[Exception], ...] = (ArithmeticError, ValueError)
+#: Errors a plug-in callable (signal, algebraic variables) may raise on a bad point
+#: (``TypeError`` only for a complex value, see ``_call_plugin``).
+_PLUGIN_ERRORS: tuple[type[Exception], ...] = (ArithmeticError, ValueError, TypeError)
 
 
 class CompiledExpression:
@@ -67,19 +69,18 @@ class CompiledExpression:
         self._sym = expr.substitute(parameters)
         self.args: tuple[str, ...] = tuple(sorted(str(s) for s in self._sym.free_symbols))
         self._fn: Callable[..., Any] | None = None
-        self._scalar = VectorFunction([Output("expression", expr.text, self._sym)], self.args)
+        self._scalar = compile_vector([Output("expression", expr.text, self._sym)], self.args)
         self.constant: float | None = None
         if not self.args:
-            try:
+            with contextlib.suppress(EvaluationError):  # raised again where it is evaluated
                 self.constant = self.at(0.0, [])
-            except EvaluationError:
-                pass  # raised again where the expression is evaluated
 
     @property
     def fn(self) -> Callable[..., Any]:
         if self._fn is None:
-            self._fn = sympy.lambdify([sympy.Symbol(a, real=True) for a in self.args], self._sym,
-                                      modules=["numpy"], dummify=True)
+            self._fn = sympy.lambdify(
+                [sympy.Symbol(a, real=True) for a in self.args], self._sym, modules=["numpy"], dummify=True
+            )
         return self._fn
 
     def __call__(self, scope: Scope) -> float:
@@ -185,7 +186,7 @@ class CompiledLocation:
         try:
             value = call()
             return value if isinstance(value, np.ndarray | list | tuple) else float(value)
-        except (*_PLUGIN_ERRORS, TypeError) as exc:
+        except _PLUGIN_ERRORS as exc:
             if isinstance(exc, TypeError) and "complex" not in str(exc):
                 raise
             point = describe_point(scope.t, [])
@@ -201,7 +202,9 @@ class CompiledLocation:
         imp = self._implicit
         unknowns = imp.unknowns
         if self._implicit_res is None:
-            self._implicit_res = [CompiledExpression(r, self.owner.automaton.parameters) for r in imp.residuals]
+            self._implicit_res = [
+                CompiledExpression(r, self.owner.automaton.parameters) for r in imp.residuals
+            ]
         residuals = self._implicit_res
 
         def residual(z: FloatArray) -> FloatArray:
@@ -285,12 +288,12 @@ class CompiledLocation:
     def atom_value(self, atom: Atom, t: float, y: FloatArray, scope: Scope | None = None) -> float:
         """The signed function ``s`` of ``atom`` at ``(t, y)``; EvaluationError if ``nan``.
 
-        Without ``scope``, an atom of this location is read from :meth:`atom_values` (all
-        atoms at once, memoised on the last point)."""
+        An atom of this location's guards and invariant is read from :meth:`atom_values` (all
+        atoms at once, memoised on the last point); ``scope`` serves other atoms."""
+        slot = self.functions.find_slot(atom)
+        if slot is not None:
+            return self.functions.atom_value(slot, float(t), y)
         if scope is None:
-            slot = self.functions.find_slot(atom)
-            if slot is not None:
-                return float(self.functions.atom_values(float(t), y)[slot])
             scope = Scope(self, t, y)
         value = self.owner.atom_fn(atom)(scope)
         if math.isnan(value):
@@ -384,8 +387,10 @@ class CompiledAutomaton:
             compiled = self._resets[edge_index] = (
                 tuple(self.var_index[v] for v in edge.reset),
                 source.functions.vector(
-                    [Output(f"reset of {v!r}", e.text, e.substitute(self.automaton.parameters))
-                     for v, e in edge.reset.items()],
+                    [
+                        Output(f"reset of {v!r}", e.text, e.substitute(self.automaton.parameters))
+                        for v, e in edge.reset.items()
+                    ],
                     f"edge {edge_index} ({edge.source} -> {edge.target})",
                 ),
             )
@@ -420,4 +425,3 @@ def _input_from_expression(ce: CompiledExpression) -> Callable[[float], float]:
     return value
 
 
-__all__ += ["ARITHMETIC_ERRORS"]

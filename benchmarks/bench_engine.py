@@ -1,0 +1,312 @@
+"""The engine against a minimal hand-written ``solve_ivp`` loop (issue 11).
+
+Three systems, each run by the project's :func:`~hybrid_automata.simulate.simulate` and by a
+plain loop of ``scipy.integrate.solve_ivp`` calls with one terminal event and a hand-coded
+reset (numpy functions, no framework), with the same method, tolerances, ``max_step``
+(the project's default, ``(t_end - t0) / 100``), end time and number of jumps:
+
+* the bouncing ball of ``specs/bouncing_ball.yaml`` (g = 9.81, e = 0.8) to its Zeno time;
+* the thermostat of ``specs/thermostat.yaml`` (18 switches in 30 minutes);
+* the N-chain ``x_i' = -x_i + x_{i+1}`` (``x_{N+1} = 1``), guard ``x_N >= 0.5``, reset
+  ``x_N := 0``: 10 jumps (every ln 2) in ``t_end = 7``, for N = 2, 8, 32, 128.
+
+Runs are interleaved (hand loop, project, hand loop, ...) and the medians are reported, with
+the ratio project / hand loop and the RHS evaluations of each (the project's count is
+``trajectory.stats["rhs_evaluations"]``; the loop's counts its calls of the right-hand
+side). Both runs must give the same jump times to 1e-6, or the benchmark stops.
+
+Run: ``python benchmarks/bench_engine.py [--repeat 7] [--quick]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import statistics
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import scipy
+import scipy.integrate
+import sympy
+
+from hybrid_automata.model import HybridAutomaton, edge_from_text, location_from_text
+from hybrid_automata.simulate import SimulationOptions, simulate
+from hybrid_automata.spec import load_spec
+
+SPECS = Path(__file__).resolve().parent.parent / "specs"
+JUMP_TIME_TOL = 1e-6
+
+
+@dataclass
+class HandRun:
+    jump_times: list[float]
+    rhs_evaluations: int
+
+
+@dataclass
+class Case:
+    name: str
+    automaton: HybridAutomaton
+    options: SimulationOptions
+    hand: Callable[[int], HandRun]  # argument: the number of jumps to make
+
+
+def _max_step(opt: SimulationOptions) -> float:
+    return opt.max_step if opt.max_step is not None else (opt.t_end - opt.t0) / 100
+
+
+def _event(
+    fn: Callable[[float, np.ndarray], float], direction: float
+) -> Callable[[float, np.ndarray], float]:
+    fn.terminal = True  # type: ignore[attr-defined]
+    fn.direction = direction  # type: ignore[attr-defined]
+    return fn
+
+
+# -- hand-written loops ------------------------------------------------------------------
+
+
+def hand_ball(opt: SimulationOptions, g: float, e: float, x0: float, v0: float) -> Callable[[int], HandRun]:
+    def run(n_jumps: int) -> HandRun:
+        count = 0
+
+        def rhs(t: float, y: np.ndarray) -> np.ndarray:
+            nonlocal count
+            count += 1
+            return np.array([y[1], -g])
+
+        floor = _event(lambda t, y: y[0], -1.0)
+        t, y, jumps = opt.t0, np.array([x0, v0]), []
+        while len(jumps) < n_jumps and t < opt.t_end:
+            sol = scipy.integrate.solve_ivp(
+                rhs,
+                (t, opt.t_end),
+                y,
+                method=opt.method,
+                rtol=opt.rtol,
+                atol=opt.atol,
+                max_step=_max_step(opt),
+                events=floor,
+            )
+            if sol.status != 1:
+                break
+            t, y = float(sol.t_events[0][0]), sol.y_events[0][0].copy()
+            y[1] = -e * y[1]
+            jumps.append(t)
+        return HandRun(jumps, count)
+
+    return run
+
+
+def hand_thermostat(
+    opt: SimulationOptions, heat: float, k: float, low: float, high: float, x0: float
+) -> Callable[[int], HandRun]:
+    def run(n_jumps: int) -> HandRun:
+        count = 0
+
+        def on(t: float, y: np.ndarray) -> np.ndarray:
+            nonlocal count
+            count += 1
+            return heat - k * y
+
+        def off(t: float, y: np.ndarray) -> np.ndarray:
+            nonlocal count
+            count += 1
+            return -k * y
+
+        too_hot = _event(lambda t, y: y[0] - high, 1.0)
+        too_cold = _event(lambda t, y: y[0] - low, -1.0)
+        t, y, heating, jumps = opt.t0, np.array([x0]), True, []
+        while len(jumps) < n_jumps and t < opt.t_end:
+            sol = scipy.integrate.solve_ivp(
+                on if heating else off,
+                (t, opt.t_end),
+                y,
+                method=opt.method,
+                rtol=opt.rtol,
+                atol=opt.atol,
+                max_step=_max_step(opt),
+                events=too_hot if heating else too_cold,
+            )
+            if sol.status != 1:
+                break
+            t, y, heating = float(sol.t_events[0][0]), sol.y_events[0][0].copy(), not heating
+            jumps.append(t)
+        return HandRun(jumps, count)
+
+    return run
+
+
+def hand_chain(opt: SimulationOptions, n: int) -> Callable[[int], HandRun]:
+    def run(n_jumps: int) -> HandRun:
+        count = 0
+
+        def rhs(t: float, y: np.ndarray) -> np.ndarray:
+            nonlocal count
+            count += 1
+            dy = np.empty_like(y)
+            dy[:-1] = y[1:] - y[:-1]
+            dy[-1] = 1.0 - y[-1]
+            return dy
+
+        full = _event(lambda t, y: y[-1] - 0.5, 1.0)
+        t, y, jumps = opt.t0, np.zeros(n), []
+        while len(jumps) < n_jumps and t < opt.t_end:
+            sol = scipy.integrate.solve_ivp(
+                rhs,
+                (t, opt.t_end),
+                y,
+                method=opt.method,
+                rtol=opt.rtol,
+                atol=opt.atol,
+                max_step=_max_step(opt),
+                events=full,
+            )
+            if sol.status != 1:
+                break
+            t, y = float(sol.t_events[0][0]), sol.y_events[0][0].copy()
+            y[-1] = 0.0
+            jumps.append(t)
+        return HandRun(jumps, count)
+
+    return run
+
+
+# -- the same systems for the project -----------------------------------------------------
+
+
+def chain_automaton(n: int) -> HybridAutomaton:
+    """``x_i' = -x_i + x_{i+1}`` (``x_{N+1} = 1``); edge ``x_N >= 0.5`` with ``x_N := 0``."""
+    names = [f"x{i + 1}" for i in range(n)]
+    flow = {v: f"-{v} + {names[i + 1]}" for i, v in enumerate(names[:-1])}
+    flow[names[-1]] = f"-{names[-1]} + 1"
+    last = names[-1]
+    return HybridAutomaton(
+        name=f"chain{n}",
+        variables=tuple(names),
+        locations=(location_from_text("run", flow),),
+        edges=(edge_from_text("run", "run", None, f"{last} >= 0.5", {last: "0"}),),
+        initial_location="run",
+        initial_state={v: 0.0 for v in names},
+    )
+
+
+def cases(quick: bool) -> list[Case]:
+    ball = load_spec(SPECS / "bouncing_ball.yaml")
+    thermo = load_spec(SPECS / "thermostat.yaml")
+    bp, tp = ball.automaton.parameters, thermo.automaton.parameters
+    out = [
+        Case(
+            "bouncing ball",
+            ball.automaton,
+            ball.options,
+            hand_ball(
+                ball.options,
+                bp["g"],
+                bp["e"],
+                ball.automaton.initial_state["x"],
+                ball.automaton.initial_state["v"],
+            ),
+        ),
+        Case(
+            "thermostat",
+            thermo.automaton,
+            thermo.options,
+            hand_thermostat(
+                thermo.options,
+                tp["heat"],
+                tp["k"],
+                tp["low"],
+                tp["high"],
+                thermo.automaton.initial_state["x"],
+            ),
+        ),
+    ]
+    chain_opt = SimulationOptions(t_end=7.0, method="RK45", rtol=1e-8, atol=1e-10)
+    for n in (2, 8) if quick else (2, 8, 32, 128):
+        out.append(Case(f"N-chain, N={n}", chain_automaton(n), chain_opt, hand_chain(chain_opt, n)))
+    return out
+
+
+# -- measurement -------------------------------------------------------------------------
+
+
+@dataclass
+class Result:
+    name: str
+    hand_s: float
+    project_s: float
+    hand_rhs: int
+    project_rhs: int
+    jumps: int
+    max_dt: float
+
+
+def measure(case: Case, repeat: int) -> Result:
+    traj = simulate(case.automaton, case.options)  # warm-up; fixes the number of jumps
+    n_jumps = len(traj.jumps)
+    hand = case.hand(n_jumps)
+    project_times = [jp.t for jp in traj.jumps]
+    if len(hand.jump_times) != n_jumps:
+        raise SystemExit(
+            f"{case.name}: the hand loop made {len(hand.jump_times)} jumps, the project {n_jumps}"
+        )
+    max_dt = max((abs(a - b) for a, b in zip(hand.jump_times, project_times, strict=True)), default=0.0)
+    if max_dt > JUMP_TIME_TOL:
+        raise SystemExit(f"{case.name}: jump times differ by {max_dt:.3g} > {JUMP_TIME_TOL:g}")
+    hand_times: list[float] = []
+    proj_times: list[float] = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        case.hand(n_jumps)
+        hand_times.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        traj = simulate(case.automaton, case.options)
+        proj_times.append(time.perf_counter() - t0)
+    return Result(
+        case.name,
+        statistics.median(hand_times),
+        statistics.median(proj_times),
+        hand.rhs_evaluations,
+        int(traj.stats["rhs_evaluations"]),
+        n_jumps,
+        max_dt,
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--repeat", type=int, default=7, help="interleaved runs per system (default 7)")
+    parser.add_argument("--quick", action="store_true", help="3 repeats, N-chain with N = 2, 8 only")
+    args = parser.parse_args()
+    repeat = 3 if args.quick else max(1, args.repeat)
+    print(
+        f"Machine: {platform.machine()}, {os.cpu_count()} CPUs; Python {platform.python_version()}, "
+        f"numpy {np.__version__}, scipy {scipy.__version__}, sympy {sympy.__version__}. "
+        f"Medians of {repeat} interleaved runs.\n"
+    )
+    print(
+        "| system | method, rtol, atol | jumps | hand loop (ms/run) | project (ms/run) | ratio "
+        "| RHS evals hand / project | max jump-time difference |"
+    )
+    print("|---|---|---|---|---|---|---|---|")
+    for case in cases(args.quick):
+        r = measure(case, repeat)
+        o = case.options
+        print(
+            f"| {r.name} | {o.method}, {o.rtol:g}, {o.atol:g} | {r.jumps} | {1e3 * r.hand_s:.2f} "
+            f"| {1e3 * r.project_s:.2f} | {r.project_s / r.hand_s:.2f}× | {r.hand_rhs} / {r.project_rhs} "
+            f"| {r.max_dt:.1e} |",
+            flush=True,
+        )
+
+
+if __name__ == "__main__":
+    main()
