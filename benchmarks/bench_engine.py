@@ -15,7 +15,8 @@ the ratio project / hand loop and the RHS evaluations of each (the project's cou
 ``trajectory.stats["rhs_evaluations"]``; the loop's counts its calls of the right-hand
 side). Both runs must give the same jump times to 1e-6, or the benchmark stops.
 
-Run: ``python benchmarks/bench_engine.py [--repeat 7] [--quick]``
+Run: ``python benchmarks/bench_engine.py [--repeat 7] [--quick]``; ``--per-call`` instead
+times one evaluation of a location's flow and of all its atoms against the loop's RHS.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ import os
 import platform
 import statistics
 import time
+import timeit
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -54,6 +56,7 @@ class Case:
     automaton: HybridAutomaton
     options: SimulationOptions
     hand: Callable[[int], HandRun]  # argument: the number of jumps to make
+    hand_rhs: Callable[[float, np.ndarray], np.ndarray]  # the loop's RHS in the initial location
 
 
 def _max_step(opt: SimulationOptions) -> float:
@@ -149,10 +152,7 @@ def hand_chain(opt: SimulationOptions, n: int) -> Callable[[int], HandRun]:
         def rhs(t: float, y: np.ndarray) -> np.ndarray:
             nonlocal count
             count += 1
-            dy = np.empty_like(y)
-            dy[:-1] = y[1:] - y[:-1]
-            dy[-1] = 1.0 - y[-1]
-            return dy
+            return _chain_rhs(t, y)
 
         full = _event(lambda t, y: y[-1] - 0.5, 1.0)
         t, y, jumps = opt.t0, np.zeros(n), []
@@ -175,6 +175,13 @@ def hand_chain(opt: SimulationOptions, n: int) -> Callable[[int], HandRun]:
         return HandRun(jumps, count)
 
     return run
+
+
+def _chain_rhs(t: float, y: np.ndarray) -> np.ndarray:
+    dy = np.empty_like(y)
+    dy[:-1] = y[1:] - y[:-1]
+    dy[-1] = 1.0 - y[-1]
+    return dy
 
 
 # -- the same systems for the project -----------------------------------------------------
@@ -212,6 +219,7 @@ def cases(quick: bool) -> list[Case]:
                 ball.automaton.initial_state["x"],
                 ball.automaton.initial_state["v"],
             ),
+            lambda t, y: np.array([y[1], -bp["g"]]),
         ),
         Case(
             "thermostat",
@@ -225,11 +233,14 @@ def cases(quick: bool) -> list[Case]:
                 tp["high"],
                 thermo.automaton.initial_state["x"],
             ),
+            lambda t, y: tp["heat"] - tp["k"] * y,
         ),
     ]
     chain_opt = SimulationOptions(t_end=7.0, method="RK45", rtol=1e-8, atol=1e-10)
     for n in (2, 8) if quick else (2, 8, 32, 128):
-        out.append(Case(f"N-chain, N={n}", chain_automaton(n), chain_opt, hand_chain(chain_opt, n)))
+        out.append(
+            Case(f"N-chain, N={n}", chain_automaton(n), chain_opt, hand_chain(chain_opt, n), _chain_rhs)
+        )
     return out
 
 
@@ -279,19 +290,77 @@ def measure(case: Case, repeat: int) -> Result:
     )
 
 
+def _per_call_us(fn: Callable[[], object], number: int = 2000) -> float:
+    """Best of 5 timings of ``number`` calls, in microseconds per call."""
+    return 1e6 * min(timeit.repeat(fn, number=number, repeat=5)) / number
+
+
+def per_call(quick: bool) -> None:
+    """Cost of one evaluation of the compiled runtime at a point, against the hand loop's RHS.
+
+    *flow*: ``CompiledLocation.flow``; *all atoms*: the signed functions of every atom of the
+    location's guards and invariant at a new point (``atom_values`` where the runtime has it,
+    else one ``atom_value`` call per atom, as the simulator of commit 7e75e1c evaluates them)."""
+
+    print("| system | hand RHS (µs) | flow (µs) | atoms | all atoms at a new point (µs) |")
+    print("|---|---|---|---|---|")
+    for case in cases(quick):
+        hand_us, flow_us, n_atoms, atoms_us = _per_call_case(case)
+        print(f"| {case.name} | {hand_us:.2f} | {flow_us:.2f} | {n_atoms} | {atoms_us:.2f} |", flush=True)
+
+
+def _per_call_case(case: Case) -> tuple[float, float, int, float]:
+    from hybrid_automata.expressions import condition_atoms
+    from hybrid_automata.runtime import CompiledAutomaton
+
+    m = case.automaton
+    loc = CompiledAutomaton(m).locations[m.initial_location]
+    y1 = m.state_vector(m.initial_state) + 0.25
+    ys = [y1, y1 + 0.125]  # alternate points: no memo can answer
+    k = [0]
+    atoms = [a for _, e in loc.edges for a in condition_atoms(e.guard)] + list(loc.invariant_atoms)
+    if hasattr(loc, "atom_values"):
+        n_atoms = len(loc.atoms)
+
+        def all_atoms() -> None:
+            k[0] += 1
+            loc.atom_values(0.5, ys[k[0] % 2])
+    else:
+        n_atoms = len(atoms)
+
+        def all_atoms() -> None:
+            k[0] += 1
+            y = ys[k[0] % 2]
+            for a in atoms:
+                loc.atom_value(a, 0.5, y)
+
+    loc.flow(0.5, y1)
+    all_atoms()
+    return (
+        _per_call_us(lambda: case.hand_rhs(0.5, y1)),
+        _per_call_us(lambda: loc.flow(0.5, y1)),
+        n_atoms,
+        _per_call_us(all_atoms),
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--repeat", type=int, default=7, help="interleaved runs per system (default 7)")
     parser.add_argument("--quick", action="store_true", help="3 repeats, N-chain with N = 2, 8 only")
+    parser.add_argument("--per-call", action="store_true", help="cost of one flow / atoms evaluation instead")
     args = parser.parse_args()
     repeat = 3 if args.quick else max(1, args.repeat)
     print(
         f"Machine: {platform.machine()}, {os.cpu_count()} CPUs; Python {platform.python_version()}, "
         f"numpy {np.__version__}, scipy {scipy.__version__}, sympy {sympy.__version__}. "
-        f"Medians of {repeat} interleaved runs.\n"
+        + ("Best of 5 timings.\n" if args.per_call else f"Medians of {repeat} interleaved runs.\n")
     )
+    if args.per_call:
+        per_call(args.quick)
+        return
     print(
         "| system | method, rtol, atol | jumps | hand loop (ms/run) | project (ms/run) | ratio "
         "| RHS evals hand / project | max jump-time difference |"

@@ -156,14 +156,18 @@ class VectorFunction:
         used: set[str] = {str(s) for e in (*syms, *(d for _, d in self.definitions)) for s in e.free_symbols}
         self.externals: tuple[str, ...] = tuple(sorted(used - var_set - def_names - {"t"}))
         self.size = len(self.outputs)
+        #: The variables the outputs use, in state order: ``point`` takes their values.
+        self.arguments: tuple[str, ...] = tuple(v for v in self.variables if v in used)
+        self.uses_all_variables = len(self.arguments) == len(self.variables)
+        self._index = np.array([i for i, v in enumerate(self.variables) if v in used], dtype=np.intp)
         # Safe symbols: user names never start with "_", so they cannot collide with the
         # generated names (_t, _y*, _e*, _z*, _c*) nor with the printed module functions.
         self._t = sympy.Symbol("_t", real=True)
-        self._ys = [sympy.Symbol(f"_y{i}", real=True) for i in range(len(self.variables))]
+        self._ys = [sympy.Symbol(f"_y{i}", real=True) for i in range(len(self.arguments))]
         self._es = [sympy.Symbol(f"_e{i}", real=True) for i in range(len(self.externals))]
         zs = [sympy.Symbol(f"_z{i}", real=True) for i in range(len(self.definitions))]
         rename: dict[str, sympy.Symbol] = {"t": self._t}
-        rename.update(zip(self.variables, self._ys, strict=True))
+        rename.update(zip(self.arguments, self._ys, strict=True))
         rename.update(zip(self.externals, self._es, strict=True))
         rename.update(zip((n for n, _ in self.definitions), zs, strict=True))
         self._rename = rename
@@ -211,8 +215,17 @@ class VectorFunction:
         return _toposort(items), list(reduced[k:])
 
     # -- evaluation ---------------------------------------------------------------------
+    def select(self, y: np.ndarray) -> list[float]:
+        """The values of :attr:`arguments` in the state vector ``y``, as Python floats."""
+        if self.uses_all_variables:
+            out: list[float] = y.tolist()
+        else:
+            out = y[self._index].tolist()
+        return out
+
     def point(self, t: float, y: Sequence[float], ext: Sequence[float]) -> list[float]:
-        """Values of the outputs at one point (Python floats; ``y`` a list of floats).
+        """Values of the outputs at one point: ``y`` the values of :attr:`arguments` (Python
+        floats, see :meth:`select`), ``ext`` those of :attr:`externals`.
 
         Raises :class:`~hybrid_automata.errors.EvaluationError` naming the failing
         expression when the evaluation fails (division by zero, overflow, a real-domain
@@ -254,7 +267,8 @@ class VectorFunction:
         if n == 0 or self.size == 0:
             return out
         ext_list = list(ext) if ext is not None else []
-        vals = self.grid(ts, list(Y), ext_list)
+        rows = list(Y) if self.uses_all_variables else list(np.asarray(Y)[self._index])
+        vals = self.grid(ts, rows, ext_list)
         try:
             for i, v in enumerate(vals):
                 out[i] = v
@@ -264,7 +278,7 @@ class VectorFunction:
         if not finite.all():
             for j in np.flatnonzero(~finite):
                 out[:, j] = self.point(
-                    float(ts[j]), [float(r[j]) for r in Y], [float(e[j]) for e in ext_list]
+                    float(ts[j]), [float(r[j]) for r in rows], [float(e[j]) for e in ext_list]
                 )
         return out
 
@@ -297,7 +311,7 @@ class VectorFunction:
         if failing is None:  # pragma: no cover - the fused function failed, so one part does
             failing = ("expression", "?", frozenset(), exc)
         label, text, names, cause = failing
-        known = dict(zip(self.variables, y, strict=True))
+        known = dict(zip(self.arguments, y, strict=True))
         known.update(zip(self.externals, ext, strict=True))
         known.update(zip((n for n, _ in self.definitions), zvals, strict=True))
         point = describe_point(t, [(n, float(known[n])) for n in sorted(names) if n in known])

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import sympy
 
+from .affine_flow import affine_split
 from .codegen import Output, VectorFunction, compile_vector, describe_point
 from .errors import EvaluationError
 from .expressions import Atom, condition_atoms
@@ -29,13 +30,6 @@ if TYPE_CHECKING:
     from .runtime import CompiledLocation, Scope
 
 __all__ = ["LocationFunctions"]
-
-
-def _as_list(y: FloatArray | Sequence[float]) -> list[float]:
-    if isinstance(y, np.ndarray):
-        out: list[float] = y.tolist()
-        return out
-    return [float(v) for v in y]
 
 
 def _normal_form(sym: sympy.Expr) -> sympy.Expr:
@@ -58,6 +52,8 @@ class LocationFunctions:
         self.definitions: list[tuple[str, sympy.Expr]] = list(owner.input_definitions.items())
         self.definitions += [(z, e.substitute(self.parameters)) for z, e in loc._explicit_exprs.items()]
         self._flow: VectorFunction | None = None
+        self._affine: tuple[FloatArray, VectorFunction, FloatArray | None] | None = None
+        self._affine_checked = False
         # -- atoms: distinct (kind, signed function) in order of first appearance ---------
         atoms: list[Atom] = []
         self._atom_syms: list[sympy.Expr] = []
@@ -89,18 +85,36 @@ class LocationFunctions:
             outputs, self.variables, self.definitions, self.where if where is None else where
         )
 
+    def _flow_outputs(self) -> list[Output]:
+        flow = self.loc.location.flow
+        assert not callable(getattr(flow, "fn", None)), "plug-in flows are not compiled"
+        return [
+            Output(f"flow of {v!r}", flow[v].text, flow[v].substitute(self.parameters))  # type: ignore[index]
+            for v in self.variables
+        ]
+
     @property
     def flow_function(self) -> VectorFunction:
+        """The flow vector as one scalar-code function."""
         if self._flow is None:
-            flow = self.loc.location.flow
-            assert not callable(getattr(flow, "fn", None)), "plug-in flows are not compiled"
-            self._flow = self.vector(
-                [
-                    Output(f"flow of {v!r}", flow[v].text, flow[v].substitute(self.parameters))  # type: ignore[index]
-                    for v in self.variables
-                ]
-            )
+            self._flow = self.vector(self._flow_outputs())
         return self._flow
+
+    @property
+    def affine(self) -> tuple[FloatArray, VectorFunction, FloatArray | None] | None:
+        """``(A, remainder, constant remainder or None)`` when the flow is evaluated as
+        ``A @ y + remainder`` (see :mod:`hybrid_automata.affine_flow`), else ``None``."""
+        if not self._affine_checked:
+            self._affine_checked = True
+            split = affine_split(self._flow_outputs(), self.variables, self.definitions)
+            if split is None:
+                self._affine = None
+            else:
+                matrix, rest = split
+                fn = self.vector(rest)
+                const = np.array(fn.point(0.0, [], []), dtype=float) if fn.constant else None
+                self._affine = (matrix, fn, const)
+        return self._affine
 
     @property
     def atoms_function(self) -> VectorFunction:
@@ -117,7 +131,7 @@ class LocationFunctions:
     def evaluate(self, fn: VectorFunction, t: float, y: FloatArray) -> FloatArray:
         """Outputs of ``fn`` at one point, as a float array."""
         ext = self.loc.external_values(fn.externals, t, y) if fn.externals else ()
-        return np.array(fn.point(t, _as_list(y), ext), dtype=float)
+        return np.array(fn.point(t, fn.select(np.asarray(y, dtype=float)), ext), dtype=float)
 
     def evaluate_grid(self, fn: VectorFunction, ts: FloatArray, Y: FloatArray) -> FloatArray:
         """Outputs of ``fn`` over a grid, shape ``(fn.size, n)``."""
@@ -133,9 +147,23 @@ class LocationFunctions:
         return fn.grid_values(ts, Y, ext)
 
     def flow(self, t: float, y: FloatArray) -> FloatArray:
+        affine = self.affine
+        if affine is not None:
+            matrix, rest, const = affine
+            yy = np.asarray(y, dtype=float)
+            out: FloatArray = matrix @ yy + (const if const is not None else self.evaluate(rest, t, yy))
+            return out
         return self.evaluate(self.flow_function, t, y)
 
     def flow_grid(self, ts: FloatArray, Y: FloatArray) -> FloatArray:
+        affine = self.affine
+        if affine is not None:
+            matrix, rest, const = affine
+            Y = np.asarray(Y, dtype=float).reshape(len(self.variables), -1)
+            grid: FloatArray = matrix @ Y + (
+                const[:, None] if const is not None else self.evaluate_grid(rest, ts, Y)
+            )
+            return grid
         return self.evaluate_grid(self.flow_function, ts, Y)
 
     def atom_values(self, t: float, y: FloatArray) -> FloatArray:
@@ -144,7 +172,7 @@ class LocationFunctions:
             return self._memo_values
         fn = self.atoms_function
         ext = self.loc.external_values(fn.externals, t, y) if fn.externals else ()
-        vals = fn.point(t, _as_list(y), ext)
+        vals = fn.point(t, fn.select(np.asarray(y, dtype=float)), ext)
         total = sum(vals)
         if total != total:  # a nan (or inf - inf): find out which
             self._check_nan(vals, t, y)

@@ -425,3 +425,42 @@ def test_a_simulation_reports_the_failing_expression() -> None:
     tr = simulate(HybridAutomaton("d", ("x",), (loc,), (), "a", {"x": 1.0}), t_end=1.0)
     assert tr.termination.cause == "solver_failure"
     assert "expression '1/t'" in tr.termination.message and "division by zero" in tr.termination.message
+
+
+# -- affine flows ------------------------------------------------------------------------
+
+
+def test_large_affine_flows_are_a_matrix_product_equal_to_the_scalar_code() -> None:
+    n = 20
+    names = [f"x{i}" for i in range(n)]
+    flow = {v: f"-k*{v} + {names[(i + 1) % n]} - z" for i, v in enumerate(names)}
+    flow[names[0]] = "-x0 + w + 2*t"
+    loc = location_from_text("a", flow, "x0 <= 10", algebraic={"z": "0.5*x3 - sin(t)"})
+    m = HybridAutomaton(
+        "aff",
+        tuple(names),
+        (loc,),
+        (),
+        "a",
+        {v: 0.0 for v in names},
+        inputs=(Input("w", parse_expression("cos(t)")),),
+        parameters={"k": 0.75},
+    )
+    ca = CompiledAutomaton(m)
+    fns = ca.locations["a"].functions
+    assert fns.affine is not None and fns.affine[0].shape == (n, n)
+    rng = np.random.default_rng(1)
+    ts, Y = rng.uniform(0, 3, 4), rng.normal(0, 2, (n, 4))
+    grid = ca.locations["a"].flow_grid(ts, Y)
+    for j in range(4):
+        y = Y[:, j]
+        scalar = np.array(fns.flow_function.point(float(ts[j]), y.tolist(), []))
+        np.testing.assert_allclose(ca.locations["a"].flow(ts[j], y), scalar, rtol=1e-13, atol=1e-13)
+        np.testing.assert_allclose(grid[:, j], scalar, rtol=1e-13, atol=1e-13)
+        check_location(ca, "a", float(ts[j]), y)
+    # not affine (a product of variables, a time-varying coefficient): the scalar code
+    flow2 = dict(flow, x1="x1*x2", x2="t*x2")
+    m2 = m.with_changes(locations=(location_from_text("a", flow2, "x0 <= 10", algebraic={"z": "x3"}),))
+    cl2 = CompiledAutomaton(m2).locations["a"]
+    assert cl2.functions.affine is None
+    check_location(CompiledAutomaton(m2), "a", 0.5, Y[:, 0])

@@ -1,0 +1,57 @@
+"""Flows affine in the state, evaluated as one matrix product.
+
+A flow ``f(t, y) = A y + r(t, w, ...)`` with a constant matrix ``A`` (parameters substituted,
+expression inputs and explicit algebraic variables substituted) is evaluated as ``A @ y``
+plus the compiled remainder ``r``, when the automaton has at least
+:data:`AFFINE_MIN_VARIABLES` variables: there one numpy product costs less than the scalar
+code of every right-hand side (``python benchmarks/bench_engine.py --per-call``). Products
+by the coefficients are the scalar code's; only the order of the sums may differ, by
+rounding.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import sympy
+from sympy.solvers.solveset import NonlinearError
+
+from .codegen import Output
+from .model import FloatArray
+
+__all__ = ["AFFINE_MIN_VARIABLES", "affine_split"]
+
+#: Fewest state variables for which an affine flow is evaluated as a matrix product.
+AFFINE_MIN_VARIABLES = 16
+
+
+def _substitute(expr: sympy.Expr, values: dict[str, sympy.Expr]) -> sympy.Expr:
+    repl = {s: values[str(s)] for s in expr.free_symbols if str(s) in values}
+    return expr.xreplace(repl) if repl else expr
+
+
+def affine_split(
+    outputs: Sequence[Output],
+    variables: Sequence[str],
+    definitions: Sequence[tuple[str, sympy.Expr]],
+) -> tuple[FloatArray, list[Output]] | None:
+    """``(A, remainder outputs)`` with ``outputs = A @ y + remainder``, or ``None`` when the
+    outputs are not affine in ``variables`` with constant coefficients (or too few)."""
+    if len(variables) < AFFINE_MIN_VARIABLES:
+        return None
+    defined: dict[str, sympy.Expr] = {}
+    for name, expr in definitions:
+        defined[name] = _substitute(expr, defined)
+    full = [_substitute(o.sym, defined) for o in outputs]
+    by_name = {str(s): s for e in full for s in e.free_symbols}
+    symbols = [by_name.get(v, sympy.Symbol(v, real=True)) for v in variables]
+    try:
+        A, B = sympy.linear_eq_to_matrix(full, symbols)
+    except (NonlinearError, ValueError, TypeError):
+        return None
+    if not all(a.is_Number for a in A):
+        return None
+    matrix = np.array(A.tolist(), dtype=float)
+    rest = [Output(o.label, o.text, -b) for o, b in zip(outputs, B, strict=True)]
+    return matrix, rest
