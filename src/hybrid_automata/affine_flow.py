@@ -11,6 +11,7 @@ rounding.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 
 import numpy as np
@@ -37,9 +38,19 @@ def affine_split(
     definitions: Sequence[tuple[str, sympy.Expr]],
 ) -> tuple[FloatArray, list[Output]] | None:
     """``(A, remainder outputs)`` with ``outputs = A @ y + remainder``, or ``None`` when the
-    outputs are not affine in ``variables`` with constant coefficients (or too few)."""
+    outputs are not affine in ``variables`` with constant coefficients (or too few).
+    Cached per process, like the compiled functions (``A`` is read-only)."""
     if len(variables) < AFFINE_MIN_VARIABLES:
         return None
+    return _split_cached(tuple(outputs), tuple(variables), tuple(definitions))
+
+
+@functools.lru_cache(maxsize=256)
+def _split_cached(
+    outputs: tuple[Output, ...],
+    variables: tuple[str, ...],
+    definitions: tuple[tuple[str, sympy.Expr], ...],
+) -> tuple[FloatArray, list[Output]] | None:
     defined: dict[str, sympy.Expr] = {}
     for name, expr in definitions:
         defined[name] = _substitute(expr, defined)
@@ -50,8 +61,12 @@ def affine_split(
         A, B = sympy.linear_eq_to_matrix(full, symbols)
     except (NonlinearError, ValueError, TypeError):
         return None
-    if not all(a.is_Number for a in A):
+    entries = A.todok()  # the nonzero coefficients
+    if not all(a.is_Number for a in entries.values()):
         return None
-    matrix = np.array(A.tolist(), dtype=float)
+    matrix = np.zeros((len(outputs), len(variables)))
+    for (i, j), a in entries.items():
+        matrix[i, j] = float(a)
+    matrix.flags.writeable = False
     rest = [Output(o.label, o.text, -b) for o, b in zip(outputs, B, strict=True)]
     return matrix, rest
