@@ -75,7 +75,6 @@ class LocationFunctions:
         self._atoms_fn: VectorFunction | None = None
         self._memo_t = math.nan
         self._memo_y = b""
-        self._memo_values = np.zeros(0)
         self._memo_list: list[float] = []
 
     # -- building -------------------------------------------------------------------------
@@ -166,27 +165,24 @@ class LocationFunctions:
             return grid
         return self.evaluate_grid(self.flow_function, ts, Y)
 
-    def atom_values(self, t: float, y: FloatArray) -> FloatArray:
-        yb = y.tobytes() if isinstance(y, np.ndarray) else np.asarray(y, dtype=float).tobytes()
+    def atom_list(self, t: float, y: FloatArray) -> list[float]:
+        """The atom values at ``(t, y)`` as a list (memoised on the last point: do not modify)."""
+        if not isinstance(y, np.ndarray) or y.dtype != np.float64:
+            y = np.asarray(y, dtype=float)
+        yb = y.tobytes()
         if t == self._memo_t and yb == self._memo_y:
-            return self._memo_values
-        fn = self.atoms_function
+            return self._memo_list
+        fn = self._atoms_fn if self._atoms_fn is not None else self.atoms_function
         ext = self.loc.external_values(fn.externals, t, y) if fn.externals else ()
-        vals = fn.point(t, fn.select(np.asarray(y, dtype=float)), ext)
+        vals = fn.point(t, fn.select(y), ext)
         total = sum(vals)
         if total != total:  # a nan (or inf - inf): find out which
             self._check_nan(vals, t, y)
-        values = np.array(vals, dtype=float)
-        values.flags.writeable = False
-        self._memo_t, self._memo_y, self._memo_values, self._memo_list = t, yb, values, vals
-        return values
+        self._memo_t, self._memo_y, self._memo_list = t, yb, vals
+        return vals
 
-    def atom_value(self, slot: int, t: float, y: FloatArray) -> float:
-        """One entry of :meth:`atom_values` (memoised on the last point)."""
-        yb = y.tobytes() if isinstance(y, np.ndarray) else np.asarray(y, dtype=float).tobytes()
-        if t != self._memo_t or yb != self._memo_y:
-            self.atom_values(t, y)
-        return float(self._memo_list[slot])
+    def atom_values(self, t: float, y: FloatArray) -> FloatArray:
+        return np.array(self.atom_list(t, y), dtype=float)
 
     def atom_values_grid(self, ts: FloatArray, Y: FloatArray) -> FloatArray:
         values = self.evaluate_grid(self.atoms_function, ts, Y)

@@ -272,8 +272,9 @@ class CompiledLocation:
         return self.functions.atom_slot(atom)
 
     def atom_values(self, t: float, y: FloatArray) -> FloatArray:
-        """Signed functions of all :attr:`atoms` at ``(t, y)``, shape ``(n_atoms,)``; read-only
-        (the last point is memoised). ``nan`` raises EvaluationError; ``±inf`` is kept."""
+        """Signed functions of all :attr:`atoms` at ``(t, y)``, a new array of shape
+        ``(n_atoms,)`` (the values of the last point are memoised). ``nan`` raises
+        EvaluationError; ``±inf`` is kept."""
         return self.functions.atom_values(float(t), y)
 
     def atom_values_grid(self, ts: FloatArray, Y: FloatArray) -> FloatArray:
@@ -290,9 +291,12 @@ class CompiledLocation:
 
         An atom of this location's guards and invariant is read from :meth:`atom_values` (all
         atoms at once, memoised on the last point); ``scope`` serves other atoms."""
-        slot = self.functions.find_slot(atom)
+        fns = self._functions if self._functions is not None else self.functions
+        slot = fns._slot_by_id.get(id(atom))
+        if slot is None:
+            slot = fns.find_slot(atom)
         if slot is not None:
-            return self.functions.atom_value(slot, float(t), y)
+            return float(fns.atom_list(float(t), y)[slot])
         if scope is None:
             scope = Scope(self, t, y)
         value = self.owner.atom_fn(atom)(scope)
