@@ -464,3 +464,15 @@ def test_large_affine_flows_are_a_matrix_product_equal_to_the_scalar_code() -> N
     cl2 = CompiledAutomaton(m2).locations["a"]
     assert cl2.functions.affine is None
     check_location(CompiledAutomaton(m2), "a", 0.5, Y[:, 0])
+
+
+def test_the_memo_of_the_last_point_sees_every_change_of_the_state() -> None:
+    cl = CompiledAutomaton(bouncing_ball()).locations["fall"]
+    y = np.array([0.5, -1.0])
+    first = cl.atom_values(1.0, y)
+    y[0] = 0.25  # the same array object, changed in place
+    assert cl.atom_values(1.0, y)[cl.atom_slot(cl.atoms[0])] == -0.25 != first[0]
+    assert cl.atom_value(cl.atoms[2], 1.0, y) == 0.25
+    values = cl.atom_values(1.0, y)
+    values[:] = 7.0  # the caller's copy: the memo is not affected
+    np.testing.assert_array_equal(cl.atom_values(1.0, y), [-0.25, 1.0, 0.25])
