@@ -14,9 +14,9 @@ from typing import Any, cast
 
 import numpy as np
 
-from ..errors import InvalidInitialStateError
+from ..errors import InvalidInitialStateError, ModelError
 from ..model import Edge, FloatArray, HybridAutomaton, InitialSet, Location
-from ..runtime import CompiledAutomaton, CompiledLocation
+from ..runtime import CompiledAutomaton, LazyLocations
 from ..trajectory import Trajectory
 from .compose import Network
 
@@ -96,31 +96,32 @@ class ProductAutomaton:
         return _LazyCompiled(self)
 
 
-class _LazyLocations(Mapping[str, CompiledLocation]):
-    def __init__(self, owner: _LazyCompiled) -> None:
-        self.owner = owner
-        self.cache: dict[str, CompiledLocation] = {}
+class _ProductLocations(Mapping[str, Location]):
+    """``name -> Location`` of the product, composing a location when first asked for;
+    iteration and ``len`` cover the locations composed so far."""
 
-    def __getitem__(self, name: str) -> CompiledLocation:
-        loc = self.cache.get(name)
-        if loc is None:
-            product = cast(ProductAutomaton, self.owner.automaton)
-            loc = CompiledLocation(self.owner, product.location(name))
-            self.cache[name] = loc
-        return loc
+    def __init__(self, product: ProductAutomaton) -> None:
+        self.product = product
+
+    def __getitem__(self, name: str) -> Location:
+        try:
+            return self.product.location(name)
+        except ModelError as exc:
+            raise KeyError(name) from exc
 
     def __iter__(self) -> Iterator[str]:
-        return iter(self.cache)
+        return iter([loc.name for loc in self.product.locations])
 
     def __len__(self) -> int:
-        return len(self.cache)
+        return len(self.product.locations)
 
 
 class _LazyCompiled(CompiledAutomaton):
     def __init__(self, product: ProductAutomaton) -> None:
-        # The base class compiles ``automaton.locations``: those built so far (often none).
+        # The base class maps ``automaton.locations`` (those composed so far, often none);
+        # the runtime's LazyLocations accepts any mapping that builds locations on demand.
         super().__init__(cast(HybridAutomaton, product))
-        self.locations = _LazyLocations(self)  # type: ignore[assignment]
+        self.locations = LazyLocations(self, _ProductLocations(product))
 
 
 def simulate_network(product: ProductAutomaton, options: Any = None, **overrides: Any) -> Trajectory:
