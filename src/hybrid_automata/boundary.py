@@ -135,7 +135,7 @@ class PointView:
         if s is None:
             try:
                 s = float(self.loc.atom_value(atom, self.t, self.y, self.scope))
-            except (ArithmeticError, ValueError, TypeError) as exc:
+            except (ArithmeticError, ValueError, TypeError, HybridAutomatonError) as exc:
                 raise BoundaryError(
                     f"condition {atom.text!r} cannot be evaluated at t={self.t:.12g} "
                     f"in location {self.loc.name!r}: {exc}"
@@ -168,7 +168,7 @@ class PointView:
             h = _SLOPE_STEP * max(1.0, abs(self.t))
             try:
                 s_h = float(self.loc.atom_value(atom, self.t + h, self.y + h * self._dy))
-            except (ArithmeticError, ValueError, TypeError):
+            except (ArithmeticError, ValueError, TypeError, HybridAutomatonError):
                 s_h = math.nan
             d = (s_h - self.value(atom)) / h
             if not math.isfinite(d):

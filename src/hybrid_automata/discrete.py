@@ -79,7 +79,7 @@ class DiscretePhase:
             def probe(t: float, y: FloatArray, loc: CompiledLocation = loc) -> PointView:
                 return self.view(loc, t, y)
 
-            sv = SlotValues(atoms, probe)
+            sv = SlotValues(loc, atoms, probe, self.opt.event_tol)
             self._slots[loc.name] = sv
         return sv
 

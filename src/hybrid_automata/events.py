@@ -31,8 +31,10 @@ from typing import Any
 
 import numpy as np
 
-from .boundary import PointView
+from .boundary import BoundaryError, PointView
+from .errors import HybridAutomatonError
 from .expressions import And, Atom, Condition
+from .runtime import CompiledLocation
 
 __all__ = ["Robustness", "SegmentEvent", "SlotValues", "build_robustness"]
 
@@ -46,19 +48,32 @@ class SlotValues:
     ``psi``: ``psi = s`` except for a ``>=``/``>`` atom that rests on its boundary
     (``|s| <= band`` and ``|ds/dt| <= band``), where ``psi = s + band`` (``>=``: true while it
     rests) or ``s - band`` (``>``: false while it rests). Moving atoms keep their exact
-    crossings; resting ones cannot flicker around zero. Values are memoised for the last
-    point (``solve_ivp`` evaluates every event function at one point in turn). ``raw(t, y)``
-    gives the plain ``s``.
+    crossings; resting ones cannot flicker around zero. ``raw(t, y)`` gives the plain ``s``.
+
+    The raw values come from the location's compiled atom vector (``CompiledLocation.
+    atom_values``, one call for all atoms, memoised on the last point); a
+    :class:`~hybrid_automata.boundary.PointView` (``probe``) is built only at points where
+    some atom is close enough to zero for its band to matter.
     """
 
-    def __init__(self, atoms: Sequence[Atom], probe: Callable[[float, np.ndarray], PointView]) -> None:
+    def __init__(
+        self,
+        loc: CompiledLocation,
+        atoms: Sequence[Atom],
+        probe: Callable[[float, np.ndarray], PointView],
+        event_tol: float,
+    ) -> None:
         self.atoms: list[Atom] = []
         self._index: dict[str, int] = {}
         for atom in atoms:
             if atom.s.text not in self._index:
                 self._index[atom.s.text] = len(self.atoms)
                 self.atoms.append(atom)
+        self._loc = loc
+        self._columns = [loc.atom_slot(a) for a in self.atoms]
         self._probe = probe
+        self._cap = _BAND_CAP * event_tol
+        self._resting_kinds = [a.kind in ("ge", "gt") for a in self.atoms]
         self._last_t: float | None = None
         self._last_y: bytes = b""
         self._last: list[float] = []
@@ -67,17 +82,33 @@ class SlotValues:
     def slot(self, atom: Atom) -> int:
         return self._index[atom.s.text]
 
+    def _values(self, t: float, y: np.ndarray) -> list[float]:
+        try:
+            row = self._loc.functions.atom_list(t, y)
+        except (HybridAutomatonError, ArithmeticError, ValueError, TypeError) as exc:
+            raise BoundaryError(f"location {self._loc.name!r}: {exc}") from None
+        return [row[c] for c in self._columns]
+
+    def _rest(self, t: float, y: np.ndarray, raw: list[float]) -> list[float]:
+        """``psi`` from ``raw`` at one point."""
+        psi = raw
+        view: PointView | None = None
+        for i, s in enumerate(raw):
+            if self._resting_kinds[i] and abs(s) <= self._cap:
+                if view is None:
+                    view = self._probe(t, y)
+                    psi = list(raw)
+                a = self.atoms[i]
+                if view.on_boundary(a) and view.moving(a) == 0:
+                    psi[i] = s + view.band(a) if a.kind == "ge" else s - view.band(a)
+        return psi
+
     def _compute(self, t: float, y: np.ndarray) -> None:
         key = y.tobytes()
         if t == self._last_t and key == self._last_y:
             return
-        view = self._probe(t, y)
-        raw = [view.value(a) for a in self.atoms]
-        psi = list(raw)
-        cap = _BAND_CAP * view.event_tol
-        for i, (a, s) in enumerate(zip(self.atoms, raw, strict=True)):
-            if a.kind in ("ge", "gt") and abs(s) <= cap and view.on_boundary(a) and view.moving(a) == 0:
-                psi[i] = s + view.band(a) if a.kind == "ge" else s - view.band(a)
+        raw = self._values(t, y)
+        psi = self._rest(t, y, raw)
         self._last_t, self._last_y, self._last, self._last_raw = t, key, psi, raw
 
     def at(self, t: float, y: np.ndarray) -> list[float]:
@@ -89,8 +120,19 @@ class SlotValues:
         return self._last_raw
 
     def grid(self, ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
-        """``psi`` at every grid point: shape (n_slots, n_points); ``ys`` is (n_vars, n_points)."""
-        return np.array([self.at(float(t), ys[:, i]) for i, t in enumerate(ts)], dtype=float).T
+        """``psi`` at every grid point: shape (n_slots, n_points); ``ys`` is (n_vars, n_points).
+        One array call for the raw values; per-point work only where an atom is near zero."""
+        try:
+            full = self._loc.atom_values_grid(ts, ys)
+        except (HybridAutomatonError, ArithmeticError, ValueError, TypeError) as exc:
+            raise BoundaryError(f"location {self._loc.name!r}: {exc}") from None
+        raw = np.asarray(full, dtype=float)[self._columns, :]
+        kinds = np.array(self._resting_kinds)[:, None]
+        near = np.flatnonzero(np.any((np.abs(raw) <= self._cap) & kinds, axis=0))
+        for j in near:
+            y = np.ascontiguousarray(ys[:, j])
+            raw[:, j] = self._rest(float(ts[j]), y, [float(v) for v in raw[:, j]])
+        return raw
 
 
 #: No band is wider than this many ``event_tol`` (a cheap pre-test before a band is computed).
