@@ -43,10 +43,16 @@ _SLOPE_STEP = 1e-5
 _TIME_RESOLUTION = 1e-12
 
 
+_SURFACE_KEYS: dict[str, str] = {}
+
+
 def surface_key(atom: Atom) -> str:
     """A name for the surface ``s = 0`` of ``atom``, the same for ``s`` and ``-s``."""
-    a, b = str(atom.s.sym), str(-atom.s.sym)
-    return a if a <= b else b
+    key = _SURFACE_KEYS.get(atom.s.text)
+    if key is None:
+        a, b = str(atom.s.sym), str(-atom.s.sym)
+        key = _SURFACE_KEYS[atom.s.text] = a if a <= b else b
+    return key
 
 
 class AtomScales:

@@ -74,6 +74,7 @@ class SlotValues:
         self._probe = probe
         self._cap = _BAND_CAP * event_tol
         self._resting_kinds = [a.kind in ("ge", "gt") for a in self.atoms]
+        self._near = [self._cap] * len(self.atoms)
         self._last_t: float | None = None
         self._last_y: bytes = b""
         self._last: list[float] = []
@@ -90,17 +91,21 @@ class SlotValues:
         return [row[c] for c in self._columns]
 
     def _rest(self, t: float, y: np.ndarray, raw: list[float]) -> list[float]:
-        """``psi`` from ``raw`` at one point."""
+        """``psi`` from ``raw`` at one point. An atom's band is computed only when ``|s|`` is
+        within ``_NEAR`` times the last band computed for it (or within the cap before any)."""
         psi = raw
         view: PointView | None = None
         for i, s in enumerate(raw):
-            if self._resting_kinds[i] and abs(s) <= self._cap:
-                if view is None:
-                    view = self._probe(t, y)
-                    psi = list(raw)
-                a = self.atoms[i]
-                if view.on_boundary(a) and view.moving(a) == 0:
-                    psi[i] = s + view.band(a) if a.kind == "ge" else s - view.band(a)
+            if not self._resting_kinds[i] or abs(s) > self._near[i]:
+                continue
+            if view is None:
+                view = self._probe(t, y)
+                psi = list(raw)
+            a = self.atoms[i]
+            band = view.band(a)
+            self._near[i] = min(_NEAR * band, self._cap)
+            if abs(s) <= band and view.moving(a) == 0:
+                psi[i] = s + band if a.kind == "ge" else s - band
         return psi
 
     def _compute(self, t: float, y: np.ndarray) -> None:
@@ -128,7 +133,7 @@ class SlotValues:
             raise BoundaryError(f"location {self._loc.name!r}: {exc}") from None
         raw = np.asarray(full, dtype=float)[self._columns, :]
         kinds = np.array(self._resting_kinds)[:, None]
-        near = np.flatnonzero(np.any((np.abs(raw) <= self._cap) & kinds, axis=0))
+        near = np.flatnonzero(np.any((np.abs(raw) <= np.array(self._near)[:, None]) & kinds, axis=0))
         for j in near:
             y = np.ascontiguousarray(ys[:, j])
             raw[:, j] = self._rest(float(ts[j]), y, [float(v) for v in raw[:, j]])
@@ -137,6 +142,9 @@ class SlotValues:
 
 #: No band is wider than this many ``event_tol`` (a cheap pre-test before a band is computed).
 _BAND_CAP = 1e7
+
+#: An atom's band is recomputed when ``|s|`` is within this many of its last band.
+_NEAR = 100.0
 
 
 # A robustness node: ("slot", i), ("band", i, b) -> b - |s_i|, ("absm", i, b) -> |s_i| - b,
