@@ -56,19 +56,22 @@ class DiscretePhase:
         self.scales = AtomScales(dict(automaton.parameters))
         self.spent: set[str] = set()
         self._slots: dict[str, SlotValues] = {}
+        self._views: dict[str, tuple[tuple[float, bytes, frozenset[str]], PointView]] = {}
 
     def view(
         self, loc: CompiledLocation, t: float, y: FloatArray, spent: set[str] | None = None
     ) -> PointView:
-        return PointView(
-            loc,
-            t,
-            y,
-            event_tol=self.opt.event_tol,
-            scales=self.scales,
-            rhs=self.rhs,
-            spent=frozenset(spent) if spent else frozenset(),
+        """The point view of ``loc`` at ``(t, y)`` (the last one per location is reused)."""
+        frozen = frozenset(spent) if spent else frozenset()
+        key = (t, y.tobytes(), frozen)
+        cached = self._views.get(loc.name)
+        if cached is not None and cached[0] == key:
+            return cached[1]
+        view = PointView(
+            loc, t, y, event_tol=self.opt.event_tol, scales=self.scales, rhs=self.rhs, spent=frozen
         )
+        self._views[loc.name] = (key, view)
+        return view
 
     def slots(self, loc: CompiledLocation) -> SlotValues:
         """Resting-aware values of all atoms of ``loc`` (its guards and invariant)."""
