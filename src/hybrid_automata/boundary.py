@@ -141,7 +141,9 @@ class PointView:
         if s is None:
             try:
                 s = float(self.loc.atom_value(atom, self.t, self.y, self.scope))
-            except (ArithmeticError, ValueError, TypeError, HybridAutomatonError) as exc:
+            except HybridAutomatonError as exc:  # the runtime's message names the expression and point
+                raise BoundaryError(str(exc)) from None
+            except (ArithmeticError, ValueError, TypeError) as exc:
                 raise BoundaryError(
                     f"condition {atom.text!r} cannot be evaluated at t={self.t:.12g} "
                     f"in location {self.loc.name!r}: {exc}"

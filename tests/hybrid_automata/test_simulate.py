@@ -559,3 +559,65 @@ def test_non_finite_breakpoint_is_a_model_error():
 
     with pytest.raises(ModelError, match="breakpoints must be finite"):
         _kinked((math.nan,))
+
+
+# -- undefined conditions, resets and runaway settings (issue 15) ----------------------------
+
+
+@pytest.mark.parametrize(
+    ("flows", "invariant", "guard", "reset", "cause", "text"),
+    [
+        ({"x": "1"}, True, "1/t > 0", {}, "non_finite", "1/t > 0"),  # guard undefined at t = 0
+        ({"x": "1"}, "1/x > -1", False, {}, "non_finite", "1/x > -1"),  # invariant at x = 0
+        ({"x": "1e308"}, "x < 1e308*2", "x >= 1e300", {}, "non_finite", "not finite"),
+        ({"x": "1"}, True, "x >= 1", {"x": "acos(2.0*x)"}, "solver_failure", "acos"),
+        ({"x": "1"}, True, "x >= 1", {"x": "log(-x)"}, "solver_failure", "log"),
+    ],
+)
+def test_undefined_values_end_the_run_with_a_typed_cause(
+    flows: dict[str, str],
+    invariant: str | bool,
+    guard: str | bool,
+    reset: dict[str, str],
+    cause: str,
+    text: str,
+) -> None:
+    m = one_var("undef", (L("a", flows, invariant), L("b", {"x": "0"})), (E("a", "b", None, guard, reset),))
+    tr = simulate(m, t_end=2.0)
+    assert tr.termination.cause == cause
+    assert text in tr.termination.message
+
+
+def test_settings_that_cannot_finish_are_rejected() -> None:
+    with pytest.raises(InvalidOptionError, match="implies 1e\\+300 steps"):
+        SimulationOptions(t_end=1e300, max_step=1.0)
+    with pytest.raises(InvalidOptionError, match="euler_dt"):
+        SimulationOptions(t_end=1e12, method="Euler", euler_dt=1e-3)
+    with pytest.raises(InvalidOptionError, match="record"):
+        SimulationOptions(record="all")
+
+
+@pytest.mark.parametrize("record", ["dense", "samples", "jumps"])
+def test_record_modes_keep_what_is_asked(record: str) -> None:
+    tr = simulate(bouncing_ball(), t_end=3.0, rtol=1e-10, atol=1e-12, record=record)
+    dense = simulate(bouncing_ball(), t_end=3.0, rtol=1e-10, atol=1e-12)
+    assert [jp.t for jp in tr.jumps] == pytest.approx([jp.t for jp in dense.jumps], abs=1e-9)
+    if record == "dense":
+        assert all(seg.dense is not None for seg in tr.segments if len(seg.ts) > 1)
+    else:
+        assert all(seg.dense is None for seg in tr.segments)
+    if record == "jumps":
+        assert all(len(seg.ts) <= 2 for seg in tr.segments)
+
+
+def test_memory_limit_is_a_typed_cause() -> None:
+    osc = one_var("osc", (L("a", {"x": "cos(t)"}),), (), x0=0.0)
+    tr = simulate(osc, t_end=2000.0, max_memory_mb=0.05)
+    assert tr.termination.cause == "memory_limit" and "max_memory_mb" in tr.termination.message
+    assert tr.termination.t < 2000.0
+
+
+def test_every_cause_but_t_end_has_a_hint() -> None:
+    from hybrid_automata.trajectory import CAUSE_HINTS
+
+    assert set(CAUSE_HINTS) == set(CAUSES) - {"t_end"}
