@@ -124,14 +124,18 @@ class SlotValues:
         self._compute(t, y)
         return self._last_raw
 
-    def grid(self, ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
-        """``psi`` at every grid point: shape (n_slots, n_points); ``ys`` is (n_vars, n_points).
-        One array call for the raw values; per-point work only where an atom is near zero."""
+    def raw_grid(self, ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
+        """Plain ``s`` at every grid point: shape (n_slots, n_points)."""
         try:
             full = self._loc.atom_values_grid(ts, ys)
         except (HybridAutomatonError, ArithmeticError, ValueError, TypeError) as exc:
             raise BoundaryError(f"location {self._loc.name!r}: {exc}") from None
-        raw = np.asarray(full, dtype=float)[self._columns, :]
+        return np.asarray(full, dtype=float)[self._columns, :]
+
+    def grid(self, ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
+        """``psi`` at every grid point: shape (n_slots, n_points); ``ys`` is (n_vars, n_points).
+        One array call for the raw values; per-point work only where an atom is near zero."""
+        raw = self.raw_grid(ts, ys)
         kinds = np.array(self._resting_kinds)[:, None]
         near = np.flatnonzero(np.any((np.abs(raw) <= np.array(self._near)[:, None]) & kinds, axis=0))
         for j in near:

@@ -48,6 +48,13 @@ def _raw(slots: SlotValues, i: int) -> Scalar:
     return g
 
 
+def _raw_grid(slots: SlotValues, i: int) -> Grid:
+    def g(ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
+        return slots.raw_grid(ts, ys)[i]
+
+    return g
+
+
 def _guarded(rob: Robustness, slots: SlotValues, term: Scalar) -> Scalar:
     """``min(rho_guard, term)``; while the guard is false the minimum has the guard's sign,
     so the (possibly costly) target term is evaluated only where the guard holds."""
@@ -55,6 +62,21 @@ def _guarded(rob: Robustness, slots: SlotValues, term: Scalar) -> Scalar:
     def g(t: float, y: FloatArray) -> float:
         value = rob.constant if rob.constant is not None else rob.scalar(slots.at(t, y))
         return value if value < 0 else min(value, term(t, y))
+
+    return g
+
+
+def _guarded_grid(rob: Robustness, slots: SlotValues, term: Scalar) -> Grid:
+    """The grid version of :func:`_guarded`: the target term only where the guard holds."""
+
+    def g(ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
+        if rob.constant is not None:
+            values = np.full(ts.shape, float(rob.constant))
+        else:
+            values = rob.grid(slots.grid(ts, ys))
+        for j in np.flatnonzero(values >= 0):
+            values[j] = min(values[j], term(float(ts[j]), np.ascontiguousarray(ys[:, j])))
+        return values
 
     return g
 
@@ -102,7 +124,9 @@ def segment_events(
 
     def add_surfaces(rob: Robustness, role: str, band: float) -> None:
         for i in rob.surfaces:
-            events.append(SegmentEvent(role, 0.0, _raw(slots, i), None, slots.atoms[i].text, band0=band))
+            events.append(
+                SegmentEvent(role, 0.0, _raw(slots, i), _raw_grid(slots, i), slots.atoms[i].text, band0=band)
+            )
 
     for idx, edge in loc.edges:
         rob = build_robustness(edge.guard, slots, view)
@@ -115,7 +139,14 @@ def segment_events(
         if term is None:
             ev = SegmentEvent("edge", 1.0, _scalar(rob, slots), _grid(rob, slots), what, band, edge=idx)
         else:
-            ev = SegmentEvent("edge", 1.0, _guarded(rob, slots, term[0]), None, what, max(band, term[1]))
+            ev = SegmentEvent(
+                "edge",
+                1.0,
+                _guarded(rob, slots, term[0]),
+                _guarded_grid(rob, slots, term[0]),
+                what,
+                max(band, term[1]),
+            )
             ev.edge = idx
         events.append(ev)
     rob = build_robustness(loc.invariant, slots, view)
