@@ -43,10 +43,16 @@ _SLOPE_STEP = 1e-5
 _TIME_RESOLUTION = 1e-12
 
 
+_SURFACE_KEYS: dict[str, str] = {}
+
+
 def surface_key(atom: Atom) -> str:
     """A name for the surface ``s = 0`` of ``atom``, the same for ``s`` and ``-s``."""
-    a, b = str(atom.s.sym), str(-atom.s.sym)
-    return a if a <= b else b
+    key = _SURFACE_KEYS.get(atom.s.text)
+    if key is None:
+        a, b = str(atom.s.sym), str(-atom.s.sym)
+        key = _SURFACE_KEYS[atom.s.text] = a if a <= b else b
+    return key
 
 
 class AtomScales:
@@ -135,6 +141,8 @@ class PointView:
         if s is None:
             try:
                 s = float(self.loc.atom_value(atom, self.t, self.y, self.scope))
+            except HybridAutomatonError as exc:  # the runtime's message names the expression and point
+                raise BoundaryError(str(exc)) from None
             except (ArithmeticError, ValueError, TypeError) as exc:
                 raise BoundaryError(
                     f"condition {atom.text!r} cannot be evaluated at t={self.t:.12g} "
@@ -168,7 +176,7 @@ class PointView:
             h = _SLOPE_STEP * max(1.0, abs(self.t))
             try:
                 s_h = float(self.loc.atom_value(atom, self.t + h, self.y + h * self._dy))
-            except (ArithmeticError, ValueError, TypeError):
+            except (ArithmeticError, ValueError, TypeError, HybridAutomatonError):
                 s_h = math.nan
             d = (s_h - self.value(atom)) / h
             if not math.isfinite(d):
