@@ -12,7 +12,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-__all__ = ["AvoidanceSpec", "ManeuverSpec", "RecoverySpec"]
+__all__ = ["AvoidanceSpec", "ManeuverSpec", "RecoverySpec", "SwitchingSpec"]
 
 
 class ManeuverSpec(BaseModel):
@@ -30,6 +30,15 @@ class ManeuverSpec(BaseModel):
             "where α = 1/γ of eq. 9 is evaluated: 'source' = γ of the state being left, at the "
             "switching instant (γ = γ_tol = 1, so pf = pi); 'target' = γ of the state entered; "
             "'one' = α = 1 (a keep-position quintic)"
+        ),
+    )
+    start_acceleration: Literal["current", "zero"] = Field(
+        default="current",
+        description=(
+            "initial acceleration a0 of a maneuver quintic: 'current' = the joint's acceleration "
+            "at the switch (the paper's reading: acceleration and velocity continuous); 'zero' = "
+            "a0 = 0 (velocity still continuous, the acceleration may jump; stops the growth of a "
+            "switching cascade, docs/robust-switching.md)"
         ),
     )
     alpha_joints: list[str] | None = Field(
@@ -68,6 +77,23 @@ class RecoverySpec(BaseModel):
     duration: float = Field(default=6.0, gt=0.0, description="recovery quintic duration (s)")
 
 
+class SwitchingSpec(BaseModel):
+    """Robustness options of the switching rule (docs/robust-switching.md); the defaults are
+    the paper's rule."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    hysteresis: float = Field(
+        default=0.0,
+        ge=0.0,
+        description=(
+            "re-entry margin h: a state whose determinant depends on joints is a target only "
+            "when its γ ≥ γ_tol + h (the parameter gamma_entry); it is still left at γ_tol. "
+            "The type-3 state is the fallback. 0 = the paper's rule"
+        ),
+    )
+
+
 class AvoidanceSpec(BaseModel):
     """The singularity-avoidance automaton: locations L, thresholds, maneuvers, tie-break."""
 
@@ -82,6 +108,7 @@ class AvoidanceSpec(BaseModel):
     clik_gain: float = Field(default=1.0, ge=0.0, description="K of Ψ*e = Ψe + K(ξd − ξ) (1/s)")
     maneuver: ManeuverSpec = ManeuverSpec()
     recovery: RecoverySpec = RecoverySpec()
+    switching: SwitchingSpec = SwitchingSpec()
     tie_break: list[str] | None = Field(
         default=None,
         description="preference order among targets of equal γ (default: the order of `locations`)",

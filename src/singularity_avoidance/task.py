@@ -128,7 +128,20 @@ class EndEffectorTask:
         return p, v, a
 
     def pose(self, t: float) -> FloatArray:
+        """Desired pose ``ξ_d(t)`` (m, m, rad)."""
         return self.evaluate(t)[0]
+
+    def pose_and_rate(self, t: float) -> tuple[list[float], list[float]]:
+        """``(ξ_d, ξ̇_d)`` at ``t`` as float lists: :meth:`evaluate` without numpy, for the
+        simulation's hot path (same sums in the same order, so the same floats)."""
+        p = list(self.xi0)
+        v = [0.0, 0.0, 0.0]
+        for m in self.moves:
+            span = m.end - m.start
+            f, df, _ = profile(m.profile, (t - m.start) / span)
+            p[m.coordinate] += m.displacement * f
+            v[m.coordinate] += m.displacement * df / span
+        return p, v
 
     @property
     def knots(self) -> tuple[float, ...]:

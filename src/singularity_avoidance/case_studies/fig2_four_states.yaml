@@ -61,7 +61,7 @@ simulation:
   method: DOP853
   rtol: 1.0e-11
   atol: 1.0e-12
-  max_step: 0.05
+  max_step: 0.25                   # evidence: docs/reconstruction.md, "Step bound" (tracking 1e-11 m)
   euler_dt: 0.002                  # the paper's fixed-step Euler (hybrid simulate --method Euler)
 
 # `hybrid verify specs/fig2_four_states.yaml --examples 20 --jobs 2 --seed 0` (docs/verification.md,
