@@ -45,7 +45,9 @@ def jacobian_columns(q: list[float]) -> list[tuple[float, float, float]]:
 
 def det3(a: tuple[float, ...], b: tuple[float, ...], c: tuple[float, ...]) -> float:
     return (
-        a[0] * (b[1] * c[2] - b[2] * c[1]) - b[0] * (a[1] * c[2] - a[2] * c[1]) + c[0] * (a[1] * b[2] - a[2] * b[1])
+        a[0] * (b[1] * c[2] - b[2] * c[1])
+        - b[0] * (a[1] * c[2] - a[2] * c[1])
+        + c[0] * (a[1] * b[2] - a[2] * b[1])
     )
 
 
@@ -108,7 +110,7 @@ def rates(state: str, t: float, q: list[float], plans: list[tuple[float, ...]]) 
     return out
 
 
-def leave(state: str):  # noqa: ANN201 - a solve_ivp event function
+def leave(state: str):  # -> a solve_ivp event function
     def event(t: float, q: np.ndarray) -> float:
         ql = q.tolist()
         if state == "q3":
@@ -121,8 +123,9 @@ def leave(state: str):  # noqa: ANN201 - a solve_ivp event function
 
 
 def simulate(max_step: float = math.inf) -> tuple[list[tuple[str, str, float]], float, int]:
-    """Run the 25 s task with solver steps at most ``max_step`` (s); return the switches (source, target, t), the largest position
-    tracking error at the solver's points (m) and the number of RHS evaluations."""
+    """Run the 25 s task with solver steps at most ``max_step`` (s); return the switches
+    (source, target, t), the largest position tracking error at the solver's points (m) and
+    the number of RHS evaluations."""
     plans = [(0.0, p, 0.0, 0.0, p, 1.0) for p in INITIAL]
     state, t, q = "q0", 0.0, np.array(INITIAL)
     switches: list[tuple[str, str, float]] = []

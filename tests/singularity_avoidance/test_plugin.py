@@ -43,13 +43,13 @@ BAD = {
         "  clik_gain: 1.0 ",
         "  clik_gian: 1.0 ",
         ["49:14: avoidance.clik_gian: unknown key 'clik_gian'; allowed keys: accel_step, clik_gain, "
-         "gamma_saf, gamma_tol, initial, locations, maneuver, recovery, tie_break"],
+         "gamma_saf, gamma_tol, initial, locations, maneuver, recovery, switching, tie_break"],
     ),
     "unknown_maneuver_key": (
         "    alpha: source ",
         "    alpah: source ",
         ["53:12: avoidance.maneuver.alpah: unknown key 'alpah'; allowed keys: alpha, alpha_joints, "
-         "duration, durations"],
+         "duration, durations, start_acceleration"],
     ),
 }
 
