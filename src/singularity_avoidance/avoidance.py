@@ -56,10 +56,10 @@ def build_automaton(cs: CaseStudy) -> HybridAutomaton:
     order = list(cfg.tie_break or L)
     names = cs.chain.names
     variables = [*names, *(plan_name(j, f) for j in names for f in PLAN_FIELDS)]
-    rule = SwitchingRule.of(L, cs.is_constant, cfg.switching.hysteresis)
+    rule = SwitchingRule.of(L, cs.is_constant, cfg.switching.entry_margin)
     parameters = {"gamma_tol": cfg.gamma_tol, "gamma_saf": cfg.gamma_saf}
     if rule.uses_entry:
-        parameters["gamma_entry"] = cfg.gamma_tol + cfg.switching.hysteresis
+        parameters["gamma_entry"] = cfg.gamma_tol + (cfg.switching.entry_margin or 0.0)
     signals = dyn.signals()
     known = [*parameters, *variables, *(s.name for s in signals)]
 

@@ -83,13 +83,14 @@ class SwitchingSpec(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    hysteresis: float = Field(
-        default=0.0,
+    entry_margin: float | None = Field(
+        default=None,
         ge=0.0,
         description=(
-            "re-entry margin h: a state whose determinant depends on joints is a target only "
-            "when its γ ≥ γ_tol + h (the parameter gamma_entry); it is still left at γ_tol. "
-            "The type-3 state is the fallback. 0 = the paper's rule"
+            "null: the paper's rule (the state of largest γ is entered even when its γ is below "
+            "γ_tol). A number h >= 0: a state whose determinant depends on joints is a target "
+            "only when its γ >= γ_tol + h (the parameter gamma_entry), the type-3 state being the "
+            "fallback; states are still left at γ_tol, so h > 0 is a hysteresis band"
         ),
     )
 

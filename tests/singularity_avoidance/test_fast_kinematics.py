@@ -80,7 +80,8 @@ def test_cramer_solution_equals_numpy_solve(case: tuple[PlanarChain, np.ndarray]
         got = solve3(cols[secondary[0]], cols[secondary[1]], cols[secondary[2]], tuple(rhs.tolist()), 1e-12)
         assert got is not None
         expected = solve_secondary(network, secondary, psi_p)
-        np.testing.assert_allclose(got, expected, rtol=0, atol=TOL * (1.0 + float(np.max(np.abs(expected)))) * 10)
+        scale = 1.0 + float(np.max(np.abs(expected)))  # both solvers err by ~ cond(Ns) x eps
+        np.testing.assert_allclose(got, expected, rtol=0, atol=TOL * scale * np.linalg.cond(ns))
 
 
 def test_cramer_declares_singular_matrices() -> None:
@@ -130,13 +131,15 @@ def test_automaton_joint_rates_equal_the_davies_oracle(
     y = np.concatenate([q, plans])
     net = network_matrix(chain, q)
     sec_idx = chain.indices(secondary)
-    assume(np.linalg.cond(net[:, sec_idx]) < 1e6)
+    cond = float(np.linalg.cond(net[:, sec_idx]))
+    assume(cond < 1e6)
     primary_rates = {n: dyn.primary_rate(j, t, y) for j, n in enumerate(chain.names) if j not in sec_idx}
     xi_d, xi_d_dot, _ = cs.task.evaluate(t)
     ee = xi_d_dot + 0.7 * (xi_d - end_effector_pose(chain, q))
     expected = joint_rates(chain, q, secondary, primary_rates, ee)
     got = dyn.joint_rates("s", t, y)
-    np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12 * (1.0 + float(np.max(np.abs(expected)))) * 100)
+    scale = 1.0 + float(np.max(np.abs(expected)))  # both solvers err by ~ cond(Ns) x eps
+    np.testing.assert_allclose(got, expected, rtol=0, atol=TOL * scale * cond)
     assert not got.flags.writeable  # the memoised array cannot be changed by a caller
 
 

@@ -33,7 +33,8 @@ from singularity_avoidance.switching import SwitchingRule
 from .case_runs import SPEC_FILES
 
 ROOT = Path(__file__).resolve().parents[2]
-ROBUST = {"three_states": ROOT / "specs" / "fig3_robust.yaml", "four_states": ROOT / "specs" / "fig2_robust.yaml"}
+ROBUST = {"three_states": ROOT / "specs" / "fig3_robust.yaml",
+          "four_states": ROOT / "specs" / "fig2_robust.yaml"}
 #: A corner of the widened ranges where the paper's rule cascades (docs/verification.md).
 CASCADE = {"robot.initial.q1": "1.4", "robot.initial.q2": "-1.7",
            "task.moves.0.displacement": "2.5", "task.moves.1.displacement": "2.0"}
@@ -56,20 +57,21 @@ def _peak(path: Path, overrides: dict[str, str], t_end: float) -> tuple[Trajecto
 def test_defaults_are_the_papers_rule() -> None:
     cfg = AvoidanceSpec(locations=["q0"])
     assert cfg.maneuver.start_acceleration == "current"
-    assert cfg.switching.hysteresis == 0.0
+    assert cfg.switching.entry_margin is None
     automaton = load_spec(SPEC_FILES["three_states"]).automaton
     assert set(automaton.parameters) == {"gamma_tol", "gamma_saf"}
-    rule = SwitchingRule.of(["q0", "q1", "q3"], lambda s: s == "q3", 0.0)
+    rule = SwitchingRule.of(["q0", "q1", "q3"], lambda s: s == "q3", None)
     assert rule.guard("q0", "q1") == "gamma_q0 < gamma_tol and gamma_q1 >= gamma_q3"
     assert rule.guard("q3", "q0") == "gamma_q0 + gamma_q1 >= gamma_saf and gamma_q0 >= gamma_q1"
     assert rule.invariant("q3") == "gamma_q0 + gamma_q1 <= gamma_saf"
     known = [*automaton.parameters, *(s.name for s in automaton.signals)]
     assert len(automaton.edges) == 6
     for edge in automaton.edges:
-        assert condition_text(edge.guard) == condition_text(parse_condition(rule.guard(edge.source, edge.target),
-                                                                            known))
+        expected = parse_condition(rule.guard(edge.source, edge.target), known)
+        assert condition_text(edge.guard) == condition_text(expected)
     for loc in automaton.locations:
-        assert condition_text(loc.invariant) == condition_text(parse_condition(rule.invariant(loc.name), known))
+        expected = parse_condition(rule.invariant(loc.name), known)
+        assert condition_text(loc.invariant) == condition_text(expected)
 
 
 def test_the_papers_rule_cascades_where_the_robust_rule_does_not() -> None:
@@ -129,7 +131,7 @@ LOCATIONS = ("q0", "q1", "q2", "q3")
 
 
 @settings(deadline=None)
-@given(st.lists(st.floats(0.0, 3.0), min_size=3, max_size=3), st.floats(0.05, 0.5),
+@given(st.lists(st.floats(0.0, 3.0), min_size=3, max_size=3), st.floats(0.0, 0.5),
        st.sampled_from(LOCATIONS))
 def test_hysteresis_enables_the_admissible_target_of_largest_gamma(
     gammas: list[float], h: float, source: str
@@ -153,19 +155,20 @@ def test_hysteresis_enables_the_admissible_target_of_largest_gamma(
         assert values[f"gamma_{t}"] == max(values[f"gamma_{k}"] for k in admissible)
 
 
-def test_hysteresis_adds_the_entry_parameter_and_guards() -> None:
-    spec = load_spec(SPEC_FILES["three_states"], overrides={"avoidance.switching.hysteresis": "0.25"})
+def test_entry_margin_adds_the_entry_parameter_and_guards() -> None:
+    spec = load_spec(SPEC_FILES["three_states"], overrides={"avoidance.switching.entry_margin": "0.25"})
     assert spec.automaton.parameters["gamma_entry"] == pytest.approx(1.25)
     rule = SwitchingRule.of(["q0", "q1", "q3"], lambda s: s == "q3", 0.25)
-    assert rule.guard("q1", "q0") == "gamma_q1 < gamma_tol and gamma_q0 >= gamma_entry and gamma_q0 >= gamma_q3"
+    assert rule.guard("q1", "q0") == (
+        "gamma_q1 < gamma_tol and gamma_q0 >= gamma_entry and gamma_q0 >= gamma_q3")
     assert rule.guard("q1", "q3") == (
         "gamma_q1 < gamma_tol and (gamma_q0 < gamma_entry or gamma_q3 >= gamma_q0)")
     assert rule.invariant("q3") == (
-        "gamma_q0 + gamma_q1 <= gamma_saf or gamma_q0 < gamma_entry and gamma_q1 < gamma_entry")
+        "min(gamma_q0 + gamma_q1 - gamma_saf, max(gamma_q0, gamma_q1) - gamma_entry) <= 0")
 
 
-def test_negative_hysteresis_is_rejected() -> None:
+def test_negative_entry_margin_is_rejected() -> None:
     with pytest.raises(ValueError, match="greater than or equal to 0"):
-        AvoidanceSpec.model_validate({"locations": ["q0"], "switching": {"hysteresis": -0.1}})
+        AvoidanceSpec.model_validate({"locations": ["q0"], "switching": {"entry_margin": -0.1}})
     with pytest.raises(ValueError, match="start_acceleration"):
         AvoidanceSpec.model_validate({"locations": ["q0"], "maneuver": {"start_acceleration": "half"}})
