@@ -1,6 +1,7 @@
 # The case study of specs/fig3_three_states.yaml (Fig. 3) with the ROBUST switching
 # options on (docs/robust-switching.md): every maneuver quintic starts from the joint's current
-# position and velocity with ZERO acceleration, and lasts 14 s. The paper's rule lets the joint
+# position and velocity with ZERO acceleration and lasts 14 s, and a state is entered only when
+# its gamma is at least gamma_tol (the type-3 state being the fallback). The paper's rule lets the joint
 # rates grow geometrically in a cascade of switches at some initial postures and task
 # amplitudes; this one does not, over the widened ranges of `verify:` below.
 # Nominal task: q0 -> q1 -> q3 -> q0 (the paper's sequence; other switch times than the paper's rule).
@@ -57,6 +58,9 @@ avoidance:
     start_acceleration: zero       # robust: a0 = 0 (velocity continuous; the acceleration may jump)
     alpha: source                  # open point: alpha = 1/gamma of the state left, at the switch (= 1)
     alpha_joints: [q1, q2, q3]     # the base joints keep their current position (paper, §V.A)
+  switching:
+    entry_margin: 0.0              # robust: enter a state only when its gamma >= gamma_tol + 0
+                                   # (the type-3 state q3 is the fallback); null = the paper's rule
   recovery:                        # open point: what the arm does in q3
     mode: home                     # arm joints return to their initial posture ...
     duration: 6.0                  # ... by quintics of 6 s, from their current p, v, a
