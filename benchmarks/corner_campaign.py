@@ -7,7 +7,7 @@ corner), runs ``hybrid verify`` on it (:func:`hybrid_automata.cli.main`, ``--exa
 prints one line per corner and property. Exit code 0 when every property holds at every
 corner, 1 otherwise.
 
-Run: ``python benchmarks/corner_campaign.py specs/fig3_robust.yaml [--out DIR]``
+Run: ``python benchmarks/corner_campaign.py specs/fig3_robust.yaml [--out DIR] [--set PATH=VALUE]...``
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ import yaml
 from hybrid_automata.cli import main as hybrid_main
 
 
-def set_path(data: Any, path: str, value: float) -> None:
+def set_path(data: Any, path: str, value: Any) -> None:
     """Set ``data[a][b][0]...`` for the dotted ``path`` ``a.b.0...`` (list indices as digits)."""
     *parents, last = path.split(".")
     node = data
@@ -45,6 +45,11 @@ def main() -> int:
     )
     parser.add_argument("spec")
     parser.add_argument("--out", type=Path, default=None, help="directory of the corner specs")
+    parser.add_argument(
+        "--set", dest="sets", action="append", default=[], metavar="PATH=VALUE",
+        help="set a dotted path of the spec (value read as YAML) in every corner, e.g. "
+        "avoidance.switching.entry_margin=null",
+    )
     args = parser.parse_args()
     source = Path(args.spec)
     data = yaml.safe_load(source.read_text(encoding="utf-8"))
@@ -59,6 +64,9 @@ def main() -> int:
         del spec["verify"]["vary"]
         for path, value in zip(ranges, corner, strict=True):
             set_path(spec, path, float(value))
+        for item in args.sets:
+            path, _, text = item.partition("=")
+            set_path(spec, path, yaml.safe_load(text))
         target = out / f"{source.stem}_corner{n:02d}.yaml"
         target.write_text(yaml.safe_dump(spec, sort_keys=False, allow_unicode=True), encoding="utf-8")
         report = out / f"{source.stem}_corner{n:02d}.json"
