@@ -9,7 +9,9 @@ in the continuous state as *plan variables* (zero flow, set by resets):
 Switching rule (§IV): in a state whose determinant depends on joints the invariant is
 ``γ_i ≥ γ_tol``; in a type-3 state (constant determinant) it is ``Σ_{k≠i} γ_k ≤ γ_saf``.
 When it fails, the edge to the state of maximum γ fires (ties: ``tie_break`` order, through
-edge priorities). Edge labels name the target (β → q0, α → q1, θ → q2, π → q3).
+edge priorities). Edge labels name the target (β → q0, α → q1, θ → q2, π → q3). The texts of
+the guards and invariants, and the optional entry margin, are in :mod:`.switching`; the flows,
+signals and resets in :mod:`.dynamics`.
 
 Guards and invariants are ordinary expressions over the signals ``gamma_<state>`` that this
 module supplies as Python callables; the framework locates their crossings as solver events.
