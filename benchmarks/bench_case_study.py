@@ -12,10 +12,13 @@ Three sections, all in one process:
   largest tracking error, joint-position and switch-time differences from a reference run
   (DOP853, rtol 1e-13, atol 1e-14, max_step 0.01) -- the evidence behind the specs'
   ``max_step``;
+* ``profile``: where the project's time goes: cProfile over 5 runs of the three-state spec, the
+  share of the time spent in the plug-in's own functions (``singularity_avoidance``), the
+  flow calls and the postures at which forward kinematics ran;
 * ``euler``: the event-driven run against the paper's fixed-step Euler (2 ms) and a loose
   RK45, accuracy against the reference.
 
-Run: ``python benchmarks/bench_case_study.py [--section plain|max-step|euler] [--repeat 7]``
+Run: ``python benchmarks/bench_case_study.py [--section plain|max-step|profile|euler] [--repeat 7]``
 """
 
 from __future__ import annotations
@@ -119,6 +122,30 @@ def section_max_step() -> None:
                   f"{dq:.2e} | {dt:.2e} |")
 
 
+def section_profile() -> None:
+    import cProfile
+    import pstats
+
+    spec = load_spec(case_study_spec("fig3_three_states.yaml"))
+    m, opt = spec.automaton, spec.options
+    simulate(m, opt)
+    profiler = cProfile.Profile()
+    profiler.enable()
+    for _ in range(5):
+        simulate(m, opt)
+    profiler.disable()
+    stats = pstats.Stats(profiler)
+    raw: dict[tuple[str, int, str], tuple[int, int, float, float, object]] = stats.stats  # type: ignore[attr-defined]
+    total = sum(v[2] for v in raw.values())
+    plugin = sum(v[2] for k, v in raw.items() if "singularity_avoidance" in k[0])
+    calls = {k[2]: v[1] for k, v in raw.items() if "singularity_avoidance" in k[0]}
+    print("## where the time goes (cProfile, 5 runs of the three-state spec; profiler overhead included)")
+    share = plugin / total
+    print(f"plug-in share of the time: {share:.0%} (framework, scipy and numpy: {1 - share:.0%})")
+    print(f"per run: {calls.get('f', 0) // 5} flow calls, {calls.get('columns', 0) // 5} forward-kinematics "
+          f"postures, {calls.get('gamma', 0) // 5} gamma evaluations")
+
+
 def section_euler(repeat: int) -> None:
     print("## event-driven vs fixed-step Euler (wall s, best of repeat; errors against the reference)")
     print("| scenario | method | wall (s) | ratio to event | switch-time error (s) | "
@@ -153,16 +180,18 @@ def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--section", choices=["plain", "max-step", "euler"], action="append")
+    parser.add_argument("--section", choices=["plain", "max-step", "profile", "euler"], action="append")
     parser.add_argument("--repeat", type=int, default=7)
     args = parser.parse_args()
-    sections = args.section or ["plain", "max-step", "euler"]
+    sections = args.section or ["plain", "max-step", "profile", "euler"]
     print(f"machine: {platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}, "
           f"{platform.platform()}")
     if "plain" in sections:
         section_plain(args.repeat)
     if "max-step" in sections:
         section_max_step()
+    if "profile" in sections:
+        section_profile()
     if "euler" in sections:
         section_euler(min(args.repeat, 3))
 
