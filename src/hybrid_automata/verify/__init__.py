@@ -33,13 +33,17 @@ from .properties import (
     MaxJumpsProperty,
     Property,
     PropertyResult,
+    StlProperty,
     TerminationProperty,
     Violation,
     build_property,
+    build_stl_property,
     evaluate_constants,
     robustness,
 )
 from .report import report_dict, report_json, report_text, write_report
+from .robustness import Evaluation, evaluate
+from .sampling import RunSignals, SampleGrid, SignalTable
 from .search import (
     AutomatonBuilder,
     Counterexample,
@@ -51,6 +55,7 @@ from .search import (
     strategy_for,
 )
 from .section import Choices, PropertySpec, Range, Varied, VerifySection, check_names, parse_verify_section
+from .stl import Formula, StlSyntaxError, parse_stl
 
 __all__ = [
     "AlwaysProperty",
@@ -59,7 +64,9 @@ __all__ = [
     "Choices",
     "ContinuousProperty",
     "Counterexample",
+    "Evaluation",
     "EventuallyProperty",
+    "Formula",
     "InvariantsProperty",
     "MaxJumpsProperty",
     "Plan",
@@ -68,8 +75,13 @@ __all__ = [
     "PropertySpec",
     "PropertyVerdict",
     "Range",
+    "RunSignals",
+    "SampleGrid",
     "SearchResult",
+    "SignalTable",
     "SpecBuilder",
+    "StlProperty",
+    "StlSyntaxError",
     "TerminationProperty",
     "Varied",
     "VerifySection",
@@ -77,11 +89,14 @@ __all__ = [
     "WorkUnit",
     "automaton_namespace",
     "build_property",
+    "build_stl_property",
     "check_names",
+    "evaluate",
     "evaluate_constants",
     "load_plan",
     "make_units",
     "merge_results",
+    "parse_stl",
     "parse_verify_section",
     "report_dict",
     "report_json",

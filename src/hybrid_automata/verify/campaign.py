@@ -23,9 +23,10 @@ from typing import Any
 from ..errors import SpecError
 from ..expressions import RESERVED
 from ..model import HybridAutomaton
+from ..spec.yaml_source import format_path
 from .properties import Property, build_property
 from .search import SearchResult, SpecBuilder, reproduce_command, search_property
-from .section import Varied, VerifySection, check_names, parse_verify_section
+from .section import Path, Varied, VerifySection, check_names, parse_verify_section
 
 __all__ = [
     "BATCH_SEED_STRIDE",
@@ -93,9 +94,35 @@ def load_plan(
                                    key_error=lambda p, m: spec.source.error(p, m, key=True))
     m = spec.automaton
     check_names(section, parameters=m.parameters, variables=m.variables, namespace=automaton_namespace(m),
-                error=spec.error)
+                error=spec.error, locations=[loc.name for loc in m.locations],
+                formula_error=_formula_error(spec))
     props = tuple(build_property(p) for p in section.properties)
     return Plan(spec_path, section, props, tuple(section.varied()), _override_items(overrides), t_end)
+
+
+def _formula_error(spec: Any) -> Callable[[Path, int, str], str]:
+    """Formats an STL syntax error at ``file:line:column`` of the offending character when the
+    formula is a one-line scalar, else at the formula's node."""
+    try:
+        with open(spec.path, encoding="utf-8") as fh:
+            lines = fh.read().splitlines()
+    except (OSError, TypeError, UnicodeDecodeError):
+        lines = []
+
+    def fmt(path: Path, offset: int, message: str) -> str:
+        line, col = spec.locate(path)
+        formula = spec.document
+        for key in path:
+            formula = formula[key]
+        text = lines[line - 1] if 0 < line <= len(lines) else ""
+        start = col - 1
+        if text[start:start + 1] in ("'", '"'):
+            start += 1
+        if "\n" in formula or text[start:start + len(formula)] != formula:
+            return spec.error(path, message)
+        return f"{spec.path}:{line}:{start + offset + 1}: {format_path(path)}: {message}"
+
+    return fmt
 
 
 @dataclass(frozen=True)

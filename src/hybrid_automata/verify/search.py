@@ -36,6 +36,7 @@ from ..runtime import CompiledAutomaton
 from ..simulate import SimulationOptions, simulate
 from ..trajectory import Trajectory
 from .properties import Property, PropertyResult, Violation, evaluate_constants
+from .sampling import RunSignals
 from .section import Choices, Range, Varied
 
 __all__ = [
@@ -130,6 +131,8 @@ class Run:
     constants: dict[str, float]
     error: str | None = None
     t0: float = 0.0
+    #: Signal values over the run's sample grids, shared by every property checked on it.
+    signals: RunSignals | None = None
 
 
 _CACHE: OrderedDict[Any, Run] = OrderedDict()
@@ -155,7 +158,7 @@ def run_example(builder: Builder, values: Values, constants: Mapping[str, str | 
         ca = CompiledAutomaton(automaton)
         consts = evaluate_constants(constants or {}, automaton, ca, options.t0)
         traj = simulate(automaton, options)
-        run = Run(automaton, ca, traj, consts, None, options.t0)
+        run = Run(automaton, ca, traj, consts, None, options.t0, RunSignals(traj, ca))
     except HybridAutomatonError as exc:
         run = Run(automaton, None, None, {}, f"{type(exc).__name__}: {exc}")
     _CACHE[key] = run
@@ -169,7 +172,7 @@ def check_run(prop: Property, run: Run) -> PropertyResult:
     if run.trajectory is None or run.compiled is None:
         loc = run.automaton.initial_location if run.automaton is not None else ""
         return PropertyResult(prop.name, False, Violation(run.t0, loc, None, f"run failed: {run.error}"))
-    return prop.check(run.trajectory, run.compiled, run.constants)
+    return prop.check(run.trajectory, run.compiled, run.constants, run.signals)
 
 
 @dataclass(frozen=True)

@@ -65,7 +65,9 @@ __all__ = [
 Path = tuple[str | int, ...]
 
 #: The property kinds, i.e. the keys of which each property has exactly one.
-KINDS: tuple[str, ...] = ("always", "invariants", "continuous", "eventually", "max_jumps", "termination")
+KINDS: tuple[str, ...] = (
+    "always", "invariants", "continuous", "eventually", "max_jumps", "termination", "stl",
+)
 
 
 class _Model(BaseModel):
@@ -144,8 +146,8 @@ class ResolutionSpec(_Model):
 class PropertySpec(_Model):
     """One property: a ``name`` and exactly one of the :data:`KINDS` keys.
 
-    ``tolerance`` widens every comparison boundary (``always``, ``eventually``,
-    ``invariants``; default 0, 0 and 1e-6) or bounds a jump of a ``continuous`` signal
+    ``tolerance`` widens every comparison boundary (``always``, ``eventually``, ``stl``,
+    ``invariants``; default 0, 0, 0 and 1e-6) or bounds a jump of a ``continuous`` signal
     (absolute, default 1e-6).
     """
 
@@ -156,6 +158,7 @@ class PropertySpec(_Model):
     eventually: str | None = None
     max_jumps: int | None = Field(default=None, ge=0)
     termination: list[str] | None = Field(default=None, min_length=1)
+    stl: str | None = Field(default=None, min_length=1)
     resolution: ResolutionSpec | None = None
     tolerance: float | None = Field(default=None, ge=0)
     description: str = ""
@@ -176,9 +179,9 @@ class PropertySpec(_Model):
         if len(given) != 1:
             what = f"got {', '.join(given)}" if given else "got none"
             raise ValueError(f"property {self.name!r} needs exactly one of {', '.join(KINDS)}; {what}")
-        if self.resolution is not None and given[0] not in ("always", "eventually", "invariants"):
-            raise ValueError(f"property {self.name!r}: resolution applies to always, eventually and "
-                             f"invariants, not to {given[0]}")
+        if self.resolution is not None and given[0] not in ("always", "eventually", "invariants", "stl"):
+            raise ValueError(f"property {self.name!r}: resolution applies to always, eventually, "
+                             f"invariants and stl, not to {given[0]}")
         if self.tolerance is not None and given[0] in ("max_jumps", "termination"):
             raise ValueError(f"property {self.name!r}: tolerance does not apply to {given[0]}")
         return self
@@ -308,12 +311,18 @@ def check_names(
     namespace: Iterable[str],
     error: Callable[[Path, str], str],
     root: Path = ("verify",),
+    locations: Iterable[str] | None = None,
+    formula_error: Callable[[Path, int, str], str] | None = None,
 ) -> None:
     """Check varied names and parse every expression against ``namespace`` (every name the
-    automaton knows, including algebraic variables) plus the section's ``constants``.
+    automaton knows, including algebraic variables) plus the section's ``constants``; STL
+    formulas also against ``locations``. ``formula_error(path, offset, message)`` formats an
+    STL syntax error at character ``offset`` of the formula (``file:line:column``).
 
     Raises one :class:`SpecError` listing every problem.
     """
+    from .stl import StlSyntaxError, parse_stl
+
     params, variables_ = set(parameters), set(variables)
     lines: list[str] = []
     for name in section.vary.parameters:
@@ -342,6 +351,13 @@ def check_names(
                 parse_condition(prop.always, known, f"property {prop.name!r}")
             elif prop.eventually is not None:
                 parse_condition(prop.eventually, known, f"property {prop.name!r}")
+            elif prop.stl is not None:
+                try:
+                    parse_stl(prop.stl, known, locations, f"property {prop.name!r}")
+                except StlSyntaxError as exc:
+                    msg = f"property {prop.name!r}: STL formula: {exc}"
+                    lines.append(formula_error((*base, "stl"), exc.offset, msg) if formula_error is not None
+                                 else _safe_error(error, (*base, "stl"), msg))
             elif prop.continuous is not None:
                 for k, text in enumerate(prop.continuous):
                     try:

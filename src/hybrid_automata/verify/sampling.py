@@ -1,0 +1,300 @@
+"""The checked points of one run and the values of names on them, computed once per run.
+
+:class:`SampleGrid` lists every checked point in hybrid-time order: on each flow segment the
+integrator's points, ``points`` uniformly spaced points and (with ``max_dt``) points at most
+``max_dt`` apart; at each jump instant both sides of the jump: the source location at
+``state_before`` and the target at ``state_after``. Times are therefore non-decreasing and a
+jump instant appears (at least) twice, pre-jump sample first. The states of a segment come
+from **one** vectorised dense-output call (per-point evaluation only when a segment's dense
+output does not take arrays).
+
+:class:`SignalTable` evaluates names, expressions and atoms over the whole grid: variables
+and ``t`` are columns, explicit algebraic variables and every expression are lambdified
+numpy calls on arrays, and only opaque callables (plug-in signals, callable or implicit
+algebraic variables, inputs) are called point by point, once per point and name. Values are
+cached, so every property of a run shares them. :class:`RunSignals` keeps one table per
+resolution for one run.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import HybridAutomatonError
+from ..expressions import Atom, Expression
+from ..model import FloatArray
+from ..runtime import CompiledAutomaton, CompiledExpression, Scope
+from ..trajectory import Segment, Trajectory
+
+__all__ = ["EvaluationFailure", "RunSignals", "SampleGrid", "SignalTable", "atom_robustness"]
+
+IntArray = NDArray[np.int64]
+
+
+@dataclass(frozen=True)
+class SampleGrid:
+    """Checked points in hybrid-time order: ``t`` (s), ``y`` (states, shape ``(n, nvars)``),
+    hybrid index ``j``, segment index ``seg`` (``-1`` for a jump side), location index
+    ``loc`` into ``locations``."""
+
+    t: FloatArray
+    y: FloatArray
+    j: IntArray
+    seg: IntArray
+    loc: IntArray
+    locations: tuple[str, ...]
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def location(self, i: int) -> str:
+        return self.locations[int(self.loc[i])]
+
+    @classmethod
+    def build(cls, traj: Trajectory, points: int = 100, max_dt: float | None = None) -> SampleGrid:
+        names = tuple(dict.fromkeys(s.location for s in traj.segments))
+        index = {n: k for k, n in enumerate(names)}
+        for jp in traj.jumps:
+            for n in (jp.source, jp.target):
+                if n not in index:
+                    index[n] = len(index)
+        ts: list[FloatArray] = []
+        ys: list[FloatArray] = []
+        js: list[IntArray] = []
+        segs: list[IntArray] = []
+        locs: list[IntArray] = []
+        nv = len(traj.variables)
+        for k, seg in enumerate(traj.segments):
+            if k >= 1 and k - 1 < len(traj.jumps):
+                jp = traj.jumps[k - 1]
+                ts.append(np.array([jp.t, jp.t]))
+                ys.append(np.array([[float(jp.state_before[v]) for v in traj.variables],
+                                    [float(jp.state_after[v]) for v in traj.variables]]).reshape(2, nv))
+                js.append(np.array([jp.j - 1, jp.j]))
+                segs.append(np.array([-1, -1]))
+                locs.append(np.array([index[jp.source], index[jp.target]]))
+            grid = _segment_grid(seg, points, max_dt)
+            ts.append(grid)
+            ys.append(_states(seg, grid, nv))
+            js.append(np.full(len(grid), seg.j))
+            segs.append(np.full(len(grid), k))
+            locs.append(np.full(len(grid), index[seg.location]))
+        return cls(np.concatenate(ts), np.vstack(ys), np.concatenate(js).astype(np.int64),
+                   np.concatenate(segs).astype(np.int64), np.concatenate(locs).astype(np.int64),
+                   tuple(index))
+
+
+def _segment_grid(seg: Segment, points: int, max_dt: float | None) -> FloatArray:
+    if not seg.t_end > seg.t_start:
+        return np.array([seg.t_start])
+    grid = np.union1d(seg.ts, np.linspace(seg.t_start, seg.t_end, points))
+    if max_dt is not None:
+        n = math.ceil((seg.t_end - seg.t_start) / max_dt) + 1
+        grid = np.union1d(grid, np.linspace(seg.t_start, seg.t_end, n))
+    return grid[(grid >= seg.t_start) & (grid <= seg.t_end)]
+
+
+def _states(seg: Segment, grid: FloatArray, nv: int) -> FloatArray:
+    """States at ``grid``: one dense-output call; the segment's own end points exactly."""
+    out = np.empty((len(grid), nv))
+    inner = (grid > seg.t_start) & (grid < seg.t_end)
+    out[~inner & (grid <= seg.t_start)] = seg.ys[0]
+    out[~inner & (grid >= seg.t_end)] = seg.ys[-1]
+    if not inner.any():
+        return out
+    tin = grid[inner]
+    if len(seg.ts) == 1:
+        out[inner] = seg.ys[0]
+        return out
+    values: Any = None
+    if seg.dense is not None:
+        try:
+            values = np.asarray(seg.dense(tin), dtype=float)  # type: ignore[arg-type]
+        except (TypeError, ValueError):
+            values = None
+        if values is not None and values.shape == (nv, len(tin)):
+            values = values.T
+        elif values is None or values.shape != (len(tin), nv):
+            values = np.array([seg.state_at(float(t)) for t in tin]).reshape(len(tin), nv)
+    else:
+        values = np.column_stack([np.interp(tin, seg.ts, seg.ys[:, k]) for k in range(nv)])
+    out[inner] = values
+    return out
+
+
+class EvaluationFailure(Exception):
+    """A name or expression cannot be evaluated at sample ``index`` (the first one)."""
+
+    def __init__(self, index: int, message: str) -> None:
+        super().__init__(message)
+        self.index = index
+
+
+_ERRORS = (HybridAutomatonError, ArithmeticError, ValueError, TypeError)
+
+
+@dataclass
+class SignalTable:
+    """Values over one :class:`SampleGrid` of one run, computed on demand and cached.
+
+    Names are resolved location by location (``name_in``); a name that cannot be resolved
+    raises :class:`EvaluationFailure` at the first sample concerned."""
+
+    grid: SampleGrid
+    ca: CompiledAutomaton
+    _per_loc: dict[tuple[str, int], FloatArray] = field(default_factory=dict)
+    _names: dict[str, FloatArray] = field(default_factory=dict)
+    _exprs: dict[tuple[Any, ...], FloatArray] = field(default_factory=dict)
+    _scopes: dict[int, Scope] = field(default_factory=dict)
+    _masks: dict[int, NDArray[np.bool_]] = field(default_factory=dict)
+    #: Per-point name resolutions made (plug-in signals etc.), for benchmarks and tests.
+    point_calls: int = 0
+
+    def mask(self, k: int) -> NDArray[np.bool_]:
+        """Samples where location ``k`` (index into ``grid.locations``) is active."""
+        m = self._masks.get(k)
+        if m is None:
+            m = self.grid.loc == k
+            self._masks[k] = m
+        return m
+
+    def name(self, name: str) -> FloatArray:
+        """Values of a name (variable, ``t``, algebraic variable, input or signal)."""
+        hit = self._names.get(name)
+        if hit is not None:
+            return hit
+        g = self.grid
+        idx = self.ca.var_index.get(name)
+        if name == "t":
+            out = g.t
+        elif idx is not None:
+            out = g.y[:, idx]
+        else:
+            out = np.full(len(g), np.nan)
+            failure: EvaluationFailure | None = None
+            for k in range(len(g.locations)):
+                mask = self.mask(k)
+                if not mask.any():
+                    continue
+                try:
+                    out[mask] = self.name_in(name, k)
+                except EvaluationFailure as exc:
+                    if failure is None or exc.index < failure.index:
+                        failure = exc
+            if failure is not None:
+                raise failure
+        self._names[name] = out
+        return out
+
+    def name_in(self, name: str, k: int) -> FloatArray:
+        """Values of ``name`` on the samples of location ``k``."""
+        key = (name, k)
+        hit = self._per_loc.get(key)
+        if hit is not None:
+            return hit
+        mask = self.mask(k)
+        if name == "t" or name in self.ca.var_index or name in self._names:
+            out = self.name(name)[mask]
+        else:
+            cl = self.ca.locations[self.grid.locations[k]]
+            explicit = getattr(cl, "_explicit", {})
+            out = self._compiled_in(explicit[name], k) if name in explicit else self._points(name, cl, mask)
+        self._per_loc[key] = out
+        return out
+
+    def _points(self, name: str, cl: Any, mask: NDArray[np.bool_]) -> FloatArray:
+        where = np.flatnonzero(mask)
+        out = np.empty(len(where))
+        for n, i in enumerate(where):
+            scope = self._scopes.get(int(i))
+            if scope is None:
+                scope = Scope(cl, float(self.grid.t[i]), self.grid.y[i])
+                self._scopes[int(i)] = scope
+            try:
+                out[n] = scope.get(name)
+            except _ERRORS as exc:
+                raise EvaluationFailure(int(i), str(exc)) from None
+            self.point_calls += 1
+        return out
+
+    def _compiled_in(self, ce: CompiledExpression, k: int) -> FloatArray:
+        mask = self.mask(k)
+        n = int(mask.sum())
+        if ce.constant is not None:
+            return np.full(n, ce.constant)
+        args = [self.name_in(a, k) for a in ce.args]
+        with np.errstate(all="ignore"):
+            try:
+                value = np.asarray(ce.fn(*args), dtype=float)
+            except _ERRORS as exc:
+                raise EvaluationFailure(int(np.flatnonzero(mask)[0]), str(exc)) from None
+        return np.broadcast_to(value, (n,)).astype(float)
+
+    def expression(
+        self, expr: Expression, constants: Mapping[str, float], k: int | None = None
+    ) -> FloatArray:
+        """Values of ``expr`` (parameters and ``constants`` substituted) over the grid, or on
+        the samples of location ``k`` only."""
+        used = tuple(sorted((c, float(v)) for c, v in constants.items() if c in expr.names))
+        key = (str(expr.sym), used, k)
+        hit = self._exprs.get(key)
+        if hit is not None:
+            return hit
+        ce = CompiledExpression(expr, {**self.ca.automaton.parameters, **constants})
+        n = len(self.grid) if k is None else int(self.mask(k).sum())
+        if ce.constant is not None:
+            out = np.full(n, ce.constant)
+        else:
+            cols: list[FloatArray] = []
+            failure: EvaluationFailure | None = None
+            for a in ce.args:
+                try:
+                    cols.append(self.name(a) if k is None else self.name_in(a, k))
+                except EvaluationFailure as exc:
+                    if failure is None or exc.index < failure.index:
+                        failure = exc
+            if failure is not None:
+                raise failure
+            with np.errstate(all="ignore"):
+                try:
+                    out = np.broadcast_to(np.asarray(ce.fn(*cols), dtype=float), (n,)).astype(float)
+                except _ERRORS as exc:
+                    first = 0 if k is None else int(np.flatnonzero(self.mask(k))[0])
+                    raise EvaluationFailure(first, str(exc)) from None
+        self._exprs[key] = out
+        return out
+
+    def atom(self, atom: Atom, constants: Mapping[str, float], k: int | None = None) -> FloatArray:
+        """The atom's signed function ``s`` (positive where it holds)."""
+        return self.expression(atom.s, constants, k)
+
+
+def atom_robustness(atom: Atom, s: FloatArray) -> FloatArray:
+    """Space robustness of an atom from its signed function: ``s`` for ``>=``/``>``,
+    ``-|s|`` for ``==``, ``|s|`` for ``!=``."""
+    if atom.kind in ("ge", "gt"):
+        return s
+    return -np.abs(s) if atom.kind == "eq" else np.abs(s)
+
+
+@dataclass
+class RunSignals:
+    """Every :class:`SignalTable` of one run, one per resolution ``(points, max_dt)``."""
+
+    traj: Trajectory
+    ca: CompiledAutomaton
+    tables: dict[tuple[int, float | None], SignalTable] = field(default_factory=dict)
+
+    def table(self, points: int = 100, max_dt: float | None = None) -> SignalTable:
+        key = (points, max_dt)
+        tab = self.tables.get(key)
+        if tab is None:
+            tab = SignalTable(SampleGrid.build(self.traj, points, max_dt), self.ca)
+            self.tables[key] = tab
+        return tab
