@@ -44,7 +44,7 @@ from ..model import HybridAutomaton
 from ..runtime import CompiledAutomaton, CompiledExpression, Scope
 from ..trajectory import Trajectory
 from .property_base import Property, PropertyResult, Violation, state_vector
-from .sampling import RunSignals
+from .sampling import RunSignals, compiled
 from .section import PropertySpec
 from .stl import parse_stl
 from .temporal import AlwaysProperty, EventuallyProperty, InvariantsProperty, StlProperty, build_stl_property
@@ -225,11 +225,21 @@ def evaluate_constants(
     ca = ca or CompiledAutomaton(automaton)
     y0 = automaton.state_vector(automaton.initial_state)
     out: dict[str, float] = {}
+    scope = Scope(ca.locations[automaton.initial_location], t0, y0)
+    params = automaton.parameters
     for name, text in constants.items():
-        expr = parse_expression(text, None, f"constant {name!r}")
-        expr = Expression(expr.text, expr.substitute(out)) if out else expr
-        value = CompiledExpression(expr, automaton.parameters)(Scope(ca.locations[automaton.initial_location],
-                                                                     t0, y0))
-        out[name] = float(value)
+        args, fn = compiled(_parsed(str(text), name))
+        values = [out[a] if a in out else (params[a] if a in params else scope.get(a)) for a in args]
+        out[name] = float(fn(*values))
     return out
+
+
+_PARSED: dict[tuple[str, str], Expression] = {}
+
+
+def _parsed(text: str, name: str) -> Expression:
+    key = (text, name)
+    if key not in _PARSED:
+        _PARSED[key] = parse_expression(text, None, f"constant {name!r}")
+    return _PARSED[key]
 

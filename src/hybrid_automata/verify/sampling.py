@@ -32,7 +32,7 @@ from ..model import FloatArray
 from ..runtime import CompiledAutomaton, CompiledExpression, Scope
 from ..trajectory import Segment, Trajectory
 
-__all__ = ["EvaluationFailure", "RunSignals", "SampleGrid", "SignalTable", "atom_robustness"]
+__all__ = ["EvaluationFailure", "RunSignals", "SampleGrid", "SignalTable", "atom_robustness", "compiled"]
 
 IntArray = NDArray[np.int64]
 
@@ -114,10 +114,7 @@ def _states(seg: Segment, grid: FloatArray, nv: int) -> FloatArray:
         return out
     values: Any = None
     if seg.dense is not None:
-        try:
-            values = np.asarray(seg.dense(tin), dtype=float)  # type: ignore[arg-type]
-        except (TypeError, ValueError):
-            values = None
+        values = _dense_many(seg.dense, tin)
         if values is not None and values.shape == (nv, len(tin)):
             values = values.T
         elif values is None or values.shape != (len(tin), nv):
@@ -126,6 +123,50 @@ def _states(seg: Segment, grid: FloatArray, nv: int) -> FloatArray:
         values = np.column_stack([np.interp(tin, seg.ts, seg.ys[:, k]) for k in range(nv)])
     out[inner] = values
     return out
+
+
+def _dense_many(dense: Any, tt: FloatArray) -> Any:
+    """``dense`` at all of ``tt`` in one call (an ``OdeSolution`` takes arrays and returns
+    ``(n, len(tt))``), or ``None`` when it does not take arrays. A dense output the simulator
+    stitched from two (``merged(t, a, b, t_split)``: ``a`` up to ``t_split``, ``b`` after) is
+    split and each part called once."""
+    parts = getattr(dense, "__defaults__", None)
+    if (parts is not None and len(parts) == 3 and callable(parts[0]) and callable(parts[1])
+            and isinstance(parts[2], float)):
+        a, b, t_split = parts
+        left = tt <= t_split
+        va = _dense_many(a, tt[left]) if left.any() else np.empty((0, 0))
+        vb = _dense_many(b, tt[~left]) if (~left).any() else np.empty((0, 0))
+        if va is None or vb is None:
+            return None
+        va = va if left.any() else np.empty((vb.shape[0], 0))
+        vb = vb if (~left).any() else np.empty((va.shape[0], 0))
+        if va.shape[0] != vb.shape[0]:
+            return None
+        out = np.empty((va.shape[0], len(tt)))
+        out[:, left], out[:, ~left] = va, vb
+        return out
+    try:
+        values = np.asarray(dense(tt), dtype=float)
+    except (TypeError, ValueError, IndexError):
+        return None
+    return values if values.ndim == 2 and values.shape[1] == len(tt) else None
+
+
+_LAMBDAS: dict[str, tuple[tuple[str, ...], Any]] = {}
+
+
+def compiled(expr: Expression) -> tuple[tuple[str, ...], Any]:
+    """``(argument names, numpy function)`` of ``expr`` with nothing substituted (parameters
+    and constants are arguments too), lambdified once per process and expression."""
+    key = str(expr.sym)
+    hit = _LAMBDAS.get(key)
+    if hit is None:
+        hit = expr.compile({})
+        if len(_LAMBDAS) > 4096:
+            _LAMBDAS.clear()
+        _LAMBDAS[key] = hit
+    return hit
 
 
 class EvaluationFailure(Exception):
@@ -246,27 +287,30 @@ class SignalTable:
         hit = self._exprs.get(key)
         if hit is not None:
             return hit
-        ce = CompiledExpression(expr, {**self.ca.automaton.parameters, **constants})
+        args, fn = compiled(expr)
+        params = self.ca.automaton.parameters
         n = len(self.grid) if k is None else int(self.mask(k).sum())
-        if ce.constant is not None:
-            out = np.full(n, ce.constant)
-        else:
-            cols: list[FloatArray] = []
-            failure: EvaluationFailure | None = None
-            for a in ce.args:
+        cols: list[Any] = []
+        failure: EvaluationFailure | None = None
+        for a in args:
+            if a in constants:
+                cols.append(float(constants[a]))
+            elif a in params and a not in self.ca.var_index:
+                cols.append(float(params[a]))
+            else:
                 try:
                     cols.append(self.name(a) if k is None else self.name_in(a, k))
                 except EvaluationFailure as exc:
                     if failure is None or exc.index < failure.index:
                         failure = exc
-            if failure is not None:
-                raise failure
-            with np.errstate(all="ignore"):
-                try:
-                    out = np.broadcast_to(np.asarray(ce.fn(*cols), dtype=float), (n,)).astype(float)
-                except _ERRORS as exc:
-                    first = 0 if k is None else int(np.flatnonzero(self.mask(k))[0])
-                    raise EvaluationFailure(first, str(exc)) from None
+        if failure is not None:
+            raise failure
+        with np.errstate(all="ignore"):
+            try:
+                out = np.broadcast_to(np.asarray(fn(*cols), dtype=float), (n,)).astype(float)
+            except _ERRORS as exc:
+                first = 0 if k is None else int(np.flatnonzero(self.mask(k))[0])
+                raise EvaluationFailure(first, str(exc)) from None
         self._exprs[key] = out
         return out
 
