@@ -351,7 +351,7 @@ class _Parser:
             if t.kind == "op" and t.text in ("!", "&", "|", "->", ":"):
                 raise self.error(f"{t.text!r} is not allowed inside the comparison {chunk!r}", t)
         try:
-            cond = parse_condition(chunk, self.known, self.where)
+            cond = parse_condition(chunk, self.known, "")
         except ExpressionError as exc:
             raise StlSyntaxError(f"in the comparison {chunk!r} (column {first.pos + 1} of the formula): "
                                  f"{exc}", first.pos) from None

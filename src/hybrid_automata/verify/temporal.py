@@ -33,7 +33,7 @@ from ..trajectory import Trajectory
 from .property_base import Property, PropertyResult, Violation, state_dict
 from .robustness import condition_arrays, evaluate
 from .sampling import EvaluationFailure, RunSignals, SampleGrid, SignalTable
-from .stl import Formula, InLocation, Predicate, formula_text, parse_stl
+from .stl import Formula, InLocation, Predicate, StlSyntaxError, formula_text, parse_stl
 
 __all__ = [
     "AlwaysProperty",
@@ -315,6 +315,9 @@ def build_stl_property(
     >>> p.kind
     'stl'
     """
-    return StlProperty(name, parse_stl(formula, known, locations, f"property {name!r}"), formula,
-                       points, max_dt, tolerance)
+    try:
+        parsed = parse_stl(formula, known, locations)
+    except StlSyntaxError as exc:
+        raise StlSyntaxError(f"property {name!r}: STL formula {formula!r}: {exc}", exc.offset) from None
+    return StlProperty(name, parsed, formula, points, max_dt, tolerance)
 
