@@ -48,6 +48,7 @@ __all__ = [
     "SpecBuilder",
     "clear_cache",
     "format_value",
+    "hypothesis_search",
     "reproduce_command",
     "run_example",
     "search_property",
@@ -275,6 +276,10 @@ def _settings(examples: int) -> settings:
     )
 
 
+def _settings_for(examples: int, phases: tuple[Phase, ...], database: Any = None) -> settings:
+    return settings(_settings(examples), phases=phases, database=database)
+
+
 def search_property(
     prop: Property,
     builder: Builder,
@@ -284,8 +289,39 @@ def search_property(
     seed: int,
     constants: Mapping[str, str | float] | None = None,
     progress: Callable[[], None] | None = None,
+    search: str = "random",
 ) -> SearchResult:
-    """Search up to ``examples`` drawn examples for a violation of ``prop``; shrink it."""
+    """Search up to ``examples`` examples for a violation of ``prop`` and shrink it.
+
+    ``search="random"``: hypothesis draws the examples; ``"guided"``: an optimizer drives
+    them by the property's robustness (:func:`~.falsify.guided_search`), and hypothesis shrinks
+    the first failing one."""
+    if search == "guided":
+        from .falsify import guided_search
+
+        return guided_search(prop, builder, varied, examples=examples, seed=seed, constants=constants,
+                             progress=progress)
+    if search != "random":
+        raise ValueError(f"unknown search {search!r} (random, guided)")
+    found = hypothesis_search(prop, builder, varied, examples=examples, seed=seed, constants=constants,
+                              progress=progress)
+    assert found is not None
+    return found
+
+
+def hypothesis_search(
+    prop: Property,
+    builder: Builder,
+    varied: Sequence[Varied],
+    *,
+    examples: int,
+    seed: int,
+    constants: Mapping[str, str | float] | None = None,
+    progress: Callable[[], None] | None = None,
+    start: Values | None = None,
+) -> SearchResult | None:
+    """Hypothesis search (``start=None``), or, given a failing ``start``, replay it through
+    hypothesis' example database and shrink it (``None`` if it does not fail on replay)."""
     keys = [(v.group, v.name) for v in varied]
     strategy = st.fixed_dictionaries({f"{g}\x00{n}": strategy_for(v.domain) for (g, n), v in zip(keys, varied,
                                                                                                  strict=True)})
@@ -295,14 +331,25 @@ def search_property(
         counts["calls"] += 1
         values: Values = {tuple(k.split("\x00", 1)): v for k, v in drawn.items()}  # type: ignore[misc]
         result = check_run(prop, run_example(builder, values, constants))
-        if progress is not None and not counts["first"]:
+        if progress is not None and not counts["first"] and start is None:
             progress()
         if not result.holds:
             if not counts["first"]:
                 counts["first"] = counts["calls"]
             raise _Found(values, result)
 
-    test = _settings(examples)(hypothesis_seed(seed)(given(strategy)(body)))
+    if start is None:
+        test = _settings(examples)(hypothesis_seed(seed)(given(strategy)(body)))
+    else:
+        from hypothesis.database import InMemoryExampleDatabase, choices_to_bytes
+
+        db = InMemoryExampleDatabase()
+        key = b"hybrid-automata-verify-replay"
+        choices = [_choice(v.domain, start[k]) for k, v in zip(keys, varied, strict=True)]
+        db.save(key, choices_to_bytes(choices))
+        test = _settings_for(max(examples, 1), (Phase.reuse, Phase.shrink), db)(
+            hypothesis_seed(seed)(given(strategy)(body)))
+        test._hypothesis_internal_database_key = key  # type: ignore[attr-defined]  # as hypothesis.find does
     try:
         with _no_local_constants():
             test()
@@ -314,7 +361,17 @@ def search_property(
         cx = Counterexample(groups["parameters"], groups["initial"], groups["plugin"], found.result.violation)
         shrinks = counts["calls"] - counts["first"]
         return SearchResult(prop.name, prop.kind, False, counts["first"], shrinks, cx)
+    if start is not None:
+        return None
     return SearchResult(prop.name, prop.kind, True, counts["calls"])
+
+
+def _choice(domain: Range | Choices, value: Any) -> Any:
+    """The hypothesis choice that draws ``value`` from ``strategy_for(domain)``: the float
+    itself for a range, the index for choices."""
+    if isinstance(domain, Range):
+        return float(value)
+    return list(domain.values).index(value)
 
 
 def reproduce_command(spec_path: str, overrides: Mapping[str, Any], extra: Sequence[str] = ()) -> str:

@@ -1,0 +1,147 @@
+"""Robustness-guided falsification (``hybrid verify --search guided``).
+
+The varied ranges form a box; each choice set is one more coordinate in ``[0, n)`` (its value
+index, rounded down). scipy's :func:`~scipy.optimize.differential_evolution` minimises the
+property's robustness over the box (``PropertyResult.robustness``: the STL robustness for
+``stl``/``always``/``eventually``/``invariants``, the margin to the tolerance for
+``continuous``, the jumps left for ``max_jumps``), seeded, with a Sobol initial population
+of about 16 points, ``polish=False`` (every evaluation is a simulation); a run that fails
+stops it at once. When the optimiser converges before the budget, it restarts with the next
+seed. Runs are the same cached runs as the random search's.
+
+The first failing point is then handed to hypothesis through an in-memory example database
+(phases *reuse* and *shrink*): hypothesis replays it and shrinks it exactly as it shrinks
+its own finds, so a guided and a random counterexample read the same. ``examples`` counts
+the optimiser's runs up to and including the first failure, ``shrinks`` hypothesis' runs.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import scipy.optimize
+
+from .properties import Property, PropertyResult
+from .search import (
+    Builder,
+    Counterexample,
+    SearchResult,
+    Values,
+    check_run,
+    hypothesis_search,
+    run_example,
+)
+from .section import Choices, Range, Varied
+
+__all__ = ["POPULATION", "guided_search"]
+
+#: Approximate size of the optimiser's population (whatever the dimension).
+POPULATION = 16
+
+_HUGE = 1e300
+
+
+class _Stop(Exception):
+    pass
+
+
+class _Failed(Exception):
+    def __init__(self, values: Values, result: PropertyResult) -> None:
+        super().__init__("violated")
+        self.values = values
+        self.result = result
+
+
+def _coordinates(varied: Sequence[Varied]) -> list[tuple[int, float, float]]:
+    """``(index into varied, low, high)`` of every free coordinate."""
+    out = []
+    for k, v in enumerate(varied):
+        d = v.domain
+        if isinstance(d, Range):
+            if d.high > d.low:
+                out.append((k, d.low, d.high))
+        elif len(d.values) > 1:
+            out.append((k, 0.0, float(len(d.values))))
+    return out
+
+
+def _decode(varied: Sequence[Varied], coords: list[tuple[int, float, float]], z: np.ndarray) -> Values:
+    values: Values = {}
+    for v in varied:
+        d = v.domain
+        values[(v.group, v.name)] = d.low if isinstance(d, Range) else d.values[0]
+    for (k, low, high), x in zip(coords, z, strict=True):
+        v = varied[k]
+        d = v.domain
+        if isinstance(d, Range):
+            values[(v.group, v.name)] = float(min(max(float(x), low), high))
+        else:
+            assert isinstance(d, Choices)
+            values[(v.group, v.name)] = d.values[min(math.floor(float(x)), len(d.values) - 1)]
+    return values
+
+
+def guided_search(
+    prop: Property,
+    builder: Builder,
+    varied: Sequence[Varied],
+    *,
+    examples: int,
+    seed: int,
+    constants: Mapping[str, str | float] | None = None,
+    progress: Callable[[], None] | None = None,
+) -> SearchResult:
+    """Minimise ``prop``'s robustness over the varied box for up to ``examples`` runs; shrink
+    the first violation with hypothesis."""
+    coords = _coordinates(varied)
+    calls = 0
+
+    def objective(z: np.ndarray) -> float:
+        nonlocal calls
+        if calls >= examples:
+            raise _Stop
+        calls += 1
+        values = _decode(varied, coords, z)
+        result = check_run(prop, run_example(builder, values, constants))
+        if progress is not None:
+            progress()
+        if not result.holds:
+            raise _Failed(values, result)
+        r = result.robustness
+        if r is None or math.isnan(r):
+            return _HUGE
+        return float(min(max(r, -_HUGE), _HUGE))
+
+    failed: _Failed | None = None
+    try:
+        if not coords:
+            objective(np.zeros(0))
+        else:
+            bounds = [(low, high) for _, low, high in coords]
+            popsize = max(2, math.ceil(POPULATION / len(coords)))
+            restart = 0
+            while calls < examples:
+                scipy.optimize.differential_evolution(
+                    objective, bounds, seed=seed + restart, popsize=popsize, init="sobol", polish=False,
+                    maxiter=1_000_000, tol=0.0, atol=0.0, mutation=(0.5, 1.0), recombination=0.7,
+                    updating="immediate")
+                restart += 1
+    except _Stop:
+        pass
+    except _Failed as exc:
+        failed = exc
+    if failed is None:
+        return SearchResult(prop.name, prop.kind, True, calls)
+    shrunk = hypothesis_search(prop, builder, varied, examples=examples, seed=seed, constants=constants,
+                               start=failed.values)
+    if shrunk is not None and shrunk.counterexample is not None:
+        return SearchResult(prop.name, prop.kind, False, calls, shrunk.shrinks, shrunk.counterexample)
+    assert failed.result.violation is not None
+    groups: dict[str, dict[str, Any]] = {"parameters": {}, "initial": {}, "plugin": {}}
+    for (group, name), value in failed.values.items():
+        groups[group][name] = value
+    cx = Counterexample(groups["parameters"], groups["initial"], groups["plugin"], failed.result.violation)
+    return SearchResult(prop.name, prop.kind, False, calls, 0, cx)
