@@ -35,6 +35,8 @@ def register(subparsers: Any) -> None:
             "examples:\n"
             "  hybrid verify specs/bouncing_ball.yaml\n"
             "  hybrid verify specs/bouncing_ball.yaml --examples 200 --seed 3 --jobs 4 --json report.json\n"
+            "  hybrid verify specs/fig3_three_states.yaml --search guided --examples 200\n"
+            "  hybrid verify specs/bouncing_ball.yaml --dask local:2 --batch-size 10\n"
             "  hybrid verify specs/bouncing_ball.yaml --json - | jq '.properties[].holds'"
         ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -47,6 +49,14 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--batch-size", type=int, metavar="B",
                         help="split each property's examples into batches of B (parallel units; "
                              "batches, not jobs, decide which examples are drawn)")
+    parser.add_argument("--search", choices=("random", "guided"), default="random",
+                        help="random: hypothesis draws the examples (default); guided: an "
+                             "optimizer (differential evolution) drives them by robustness; "
+                             "hypothesis shrinks the find")
+    parser.add_argument("--dask", metavar="ADDRESS|local[:N]",
+                        help="run the batches on a Dask scheduler (tcp://host:8786; the spec must be "
+                             "readable at the same path on every worker) or on a LocalCluster of N "
+                             "processes (local, default N=2); needs the [dask] extra")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="fixed override applied to every example (repeatable)")
     parser.add_argument("--t-end", type=float, metavar="T", help="end time (replaces simulation.t_end)")
@@ -75,12 +85,18 @@ def run(args: argparse.Namespace) -> int:
         except ValueError as exc:
             raise SpecError([f"{args.spec}: --set: {exc}"]) from None
         overrides[key] = value
+    if args.dask is not None:
+        from ..verify.dask_backend import parse_dask_address
+
+        parse_dask_address(args.dask)  # invalid addresses are input errors, before any work
+        if args.jobs != 1:
+            raise InvalidOptionError("--jobs and --dask exclude each other (Dask decides the parallelism)")
     plan = load_plan(args.spec, overrides or None, args.t_end)
     examples = args.examples if args.examples is not None else plan.section.examples
     update, close = _progress(examples * len(plan.properties))
     try:
         result = run_campaign(plan, examples=args.examples, seed=args.seed, jobs=args.jobs,
-                              batch_size=args.batch_size, progress=update)
+                              batch_size=args.batch_size, progress=update, search=args.search, dask=args.dask)
     finally:
         close()
     out = sys.stderr if args.json == "-" else sys.stdout

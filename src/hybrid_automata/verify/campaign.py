@@ -20,10 +20,11 @@ from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..errors import SpecError
+from ..errors import InvalidOptionError, SpecError
 from ..expressions import RESERVED
 from ..model import HybridAutomaton
 from ..spec.yaml_source import format_path
+from .dask_backend import UnitFailure
 from .properties import Property, build_property
 from .search import SearchResult, SpecBuilder, reproduce_command, search_property
 from .section import Path, Varied, VerifySection, check_names, parse_verify_section
@@ -31,6 +32,7 @@ from .section import Path, Varied, VerifySection, check_names, parse_verify_sect
 __all__ = [
     "BATCH_SEED_STRIDE",
     "DEFAULT_BATCHES",
+    "SEARCHES",
     "CampaignResult",
     "Plan",
     "PropertyVerdict",
@@ -42,6 +44,9 @@ __all__ = [
     "run_campaign",
     "run_unit",
 ]
+
+#: The search strategies of ``--search``.
+SEARCHES: tuple[str, ...] = ("random", "guided")
 
 #: Seed of batch ``k`` of a property: ``seed + k * BATCH_SEED_STRIDE``.
 BATCH_SEED_STRIDE = 1_000_003
@@ -135,6 +140,7 @@ class WorkUnit:
     seed: int
     overrides: tuple[tuple[str, str], ...] = ()
     t_end: float | None = None
+    search: str = "random"
 
 
 #: Batches a search is cut into when no batch size is given (fixed, so that ``--jobs`` never
@@ -142,16 +148,20 @@ class WorkUnit:
 DEFAULT_BATCHES = 4
 
 
-def make_units(plan: Plan, examples: int, seed: int, batch_size: int | None = None) -> list[WorkUnit]:
+def make_units(
+    plan: Plan, examples: int, seed: int, batch_size: int | None = None, search: str = "random"
+) -> list[WorkUnit]:
     """Units in a fixed order (by batch): ``batch_size`` examples each, or ``examples`` cut into
     :data:`DEFAULT_BATCHES` batches. Batch ``k`` searches with seed ``seed + k *
-    BATCH_SEED_STRIDE``."""
+    BATCH_SEED_STRIDE``; ``search`` is ``random`` or ``guided``."""
+    if search not in SEARCHES:
+        raise InvalidOptionError(f"--search must be one of {', '.join(SEARCHES)}, got {search!r}")
     size = batch_size if batch_size is not None else math.ceil(examples / DEFAULT_BATCHES)
     size = max(1, min(size, examples))
     n_batches = math.ceil(examples / size)
     return [
         WorkUnit(plan.spec_path, k, min(size, examples - k * size), seed + k * BATCH_SEED_STRIDE,
-                 plan.overrides, plan.t_end)
+                 plan.overrides, plan.t_end, search)
         for k in range(n_batches)
     ]
 
@@ -170,7 +180,7 @@ def run_unit(unit: WorkUnit, progress: Callable[[], None] | None = None) -> list
         _PLANS[key] = plan
     return [
         search_property(prop, plan.builder, plan.varied, examples=unit.examples, seed=unit.seed,
-                        constants=plan.section.constants, progress=progress)
+                        constants=plan.section.constants, progress=progress, search=unit.search)
         for prop in plan.properties
     ]
 
@@ -209,10 +219,12 @@ class CampaignResult:
     examples: int
     verdicts: tuple[PropertyVerdict, ...]
     extra: dict[str, Any] = field(default_factory=dict)
+    #: Units that kept failing (worker errors), in batch order; their examples are missing.
+    failures: tuple[UnitFailure, ...] = ()
 
     @property
     def holds(self) -> bool:
-        return all(v.holds for v in self.verdicts)
+        return not self.failures and all(v.holds for v in self.verdicts)
 
 
 def merge_results(
@@ -244,17 +256,30 @@ def run_campaign(
     jobs: int = 1,
     batch_size: int | None = None,
     progress: Callable[[int], None] | None = None,
+    search: str = "random",
+    dask: str | None = None,
 ) -> CampaignResult:
-    """Check every property of ``plan``; ``jobs > 1`` uses spawned worker processes.
+    """Check every property of ``plan``: in this process (``jobs=1``), in ``jobs`` spawned
+    worker processes, or on Dask (``dask``: a scheduler address or ``local[:N]``, see
+    :mod:`.dask_backend`). The report does not depend on which.
 
-    ``progress(n)`` is called with the number of examples just completed.
+    ``progress(n)`` is called with the number of examples just completed. A unit that fails
+    (an error in a worker, retried once locally, ``retries=2`` on Dask) is reported in
+    ``CampaignResult.failures``.
     """
     n = examples if examples is not None else plan.section.examples
     s = seed if seed is not None else plan.section.seed
-    units = make_units(plan, n, s, batch_size)
+    units = make_units(plan, n, s, batch_size, search)
     _PLANS.setdefault((plan.spec_path, plan.overrides, plan.t_end), plan)
     results: list[list[SearchResult] | None] = [None] * len(units)
-    if jobs <= 1 or len(units) == 1:
+    failures: list[UnitFailure] = []
+    per_unit = len(plan.properties)
+    if dask is not None:
+        from .dask_backend import run_units_on_dask
+
+        done_cb = (lambda k: progress(units[k].examples * per_unit)) if progress is not None else None
+        results, failures = run_units_on_dask(units, dask, progress=done_cb)
+    elif jobs <= 1 or len(units) == 1:
         tick = (lambda: progress(1)) if progress is not None else None
         for k, unit in enumerate(units):
             results[k] = run_unit(unit, tick)
@@ -266,8 +291,17 @@ def run_campaign(
             }
             for fut in as_completed(futures):
                 k = futures[fut]
-                results[k] = fut.result()
+                try:
+                    results[k] = fut.result()
+                except Exception as exc:
+                    try:
+                        results[k] = run_unit(units[k])
+                    except Exception as again:
+                        failures.append(UnitFailure(units[k].batch, f"{type(again).__name__}: {again}"
+                                                    f" (first attempt: {type(exc).__name__}: {exc})"))
                 if progress is not None:
-                    progress(units[k].examples * len(plan.properties))
-    done = [r for r in results if r is not None]
-    return CampaignResult(plan.spec_path, s, n, tuple(merge_results(plan, units, done)))
+                    progress(units[k].examples * per_unit)
+    ok = [(u, r) for u, r in zip(units, results, strict=True) if r is not None]
+    verdicts = merge_results(plan, [u for u, _ in ok], [r for _, r in ok])
+    failures.sort(key=lambda f: f.batch)
+    return CampaignResult(plan.spec_path, s, n, tuple(verdicts), failures=tuple(failures))

@@ -21,13 +21,16 @@ __all__ = ["report_dict", "report_json", "report_text", "write_report"]
 
 def report_dict(result: CampaignResult) -> dict[str, Any]:
     """The JSON contract as plain data."""
-    return {
+    out: dict[str, Any] = {
         "spec": result.spec_path,
         "seed": result.seed,
         "examples_requested": result.examples,
         "holds": result.holds,
         "properties": [v.to_dict() for v in result.verdicts],
     }
+    if result.failures:
+        out["failed_units"] = [f.to_dict() for f in result.failures]
+    return out
 
 
 def report_json(result: CampaignResult, indent: int | None = 2) -> str:
@@ -65,6 +68,10 @@ def report_text(result: CampaignResult) -> str:
             lines.append(f"          violation: {viol.message}")
             lines.append(f"          reproduce: {v.reproduce}")
     n_bad = sum(not v.holds for v in result.verdicts)
+    for f in result.failures:
+        lines.append(f"  FAILED  unit (batch {f.batch}): {f.error}")
     lines.append(f"{len(result.verdicts) - n_bad} of {len(result.verdicts)} properties hold"
-                 + (f"; {n_bad} refuted" if n_bad else ""))
+                 + (f"; {n_bad} refuted" if n_bad else "")
+                 + (f"; {len(result.failures)} unit(s) failed, their examples are not checked"
+                    if result.failures else ""))
     return "\n".join(lines)
