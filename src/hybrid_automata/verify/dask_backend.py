@@ -51,7 +51,7 @@ def parse_dask_address(address: str) -> tuple[str, int | None]:
         if n < 1:
             raise InvalidOptionError(f"--dask local:N needs N >= 1, got {n}")
         return "local", n
-    if text.startswith("local"):
+    if text.startswith("local:"):
         raise InvalidOptionError(f"--dask: expected local or local:N (N workers), got {address!r}")
     return text, None
 

@@ -1,13 +1,17 @@
 """Robustness-guided falsification (``hybrid verify --search guided``).
 
-The varied ranges form a box; each choice set is one more coordinate in ``[0, n)`` (its value
-index, rounded down). scipy's :func:`~scipy.optimize.differential_evolution` minimises the
-property's robustness over the box (``PropertyResult.robustness``: the STL robustness for
-``stl``/``always``/``eventually``/``invariants``, the margin to the tolerance for
-``continuous``, the jumps left for ``max_jumps``), seeded, with a Sobol initial population
-of about 16 points, ``polish=False`` (every evaluation is a simulation); a run that fails
-stops it at once. When the optimiser converges before the budget, it restarts with the next
-seed. Runs are the same cached runs as the random search's.
+The varied ranges form a box, scaled to the unit cube; a choice set is one more coordinate
+(its value index: ``floor(n z)``). scipy's :func:`~scipy.optimize.dual_annealing` (generalised
+simulated annealing with L-BFGS-B local searches, finite-difference step ``1e-4`` of the
+range) minimises the property's robustness over the cube (``PropertyResult.robustness``: the
+STL robustness for ``stl``/``always``/``eventually``/``invariants``, the margin to the
+tolerance for ``continuous``, the jumps left for ``max_jumps``), seeded; every evaluation is
+one simulation and a run that fails stops it at once. When the optimiser ends before the
+budget, it restarts with the next seed. Runs are the same cached runs as the random search's.
+
+Why dual annealing: on the ball's narrow failure (``v >= -7.6``, 2 % of the range) it found a
+violation within 9 runs for each of 5 seeds, where differential evolution (Sobol population of
+16) needed 2 to 69 (see docs/verification.md).
 
 The first failing point is then handed to hypothesis through an in-memory example database
 (phases *reuse* and *shrink*): hypothesis replays it and shrinks it exactly as it shrinks
@@ -36,10 +40,10 @@ from .search import (
 )
 from .section import Choices, Range, Varied
 
-__all__ = ["POPULATION", "guided_search"]
+__all__ = ["FD_STEP", "guided_search"]
 
-#: Approximate size of the optimiser's population (whatever the dimension).
-POPULATION = 16
+#: Finite-difference step of the local searches, as a fraction of each range.
+FD_STEP = 1e-4
 
 _HUGE = 1e300
 
@@ -76,11 +80,12 @@ def _decode(varied: Sequence[Varied], coords: list[tuple[int, float, float]], z:
     for (k, low, high), x in zip(coords, z, strict=True):
         v = varied[k]
         d = v.domain
+        u = min(max(float(x), 0.0), 1.0)
         if isinstance(d, Range):
-            values[(v.group, v.name)] = float(min(max(float(x), low), high))
+            values[(v.group, v.name)] = float(min(max(low + u * (high - low), low), high))
         else:
             assert isinstance(d, Choices)
-            values[(v.group, v.name)] = d.values[min(math.floor(float(x)), len(d.values) - 1)]
+            values[(v.group, v.name)] = d.values[min(math.floor(u * len(d.values)), len(d.values) - 1)]
     return values
 
 
@@ -120,14 +125,12 @@ def guided_search(
         if not coords:
             objective(np.zeros(0))
         else:
-            bounds = [(low, high) for _, low, high in coords]
-            popsize = max(2, math.ceil(POPULATION / len(coords)))
+            bounds = [(0.0, 1.0)] * len(coords)
+            local = {"method": "L-BFGS-B", "bounds": bounds, "options": {"eps": FD_STEP}}
             restart = 0
             while calls < examples:
-                scipy.optimize.differential_evolution(
-                    objective, bounds, seed=seed + restart, popsize=popsize, init="sobol", polish=False,
-                    maxiter=1_000_000, tol=0.0, atol=0.0, mutation=(0.5, 1.0), recombination=0.7,
-                    updating="immediate")
+                scipy.optimize.dual_annealing(objective, bounds, seed=seed + restart, maxfun=examples,
+                                              minimizer_kwargs=local)
                 restart += 1
     except _Stop:
         pass

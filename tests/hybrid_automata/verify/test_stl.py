@@ -140,7 +140,7 @@ def check_stl(text: str, h0: float = 1.0, **kw: float):  # type: ignore[no-untyp
 
 
 def test_a_jump_instant_has_both_samples_in_hybrid_order() -> None:
-    traj, ca = ball_run()
+    traj, _ca = ball_run()
     grid = SampleGrid.build(traj, 10)
     t1 = traj.jumps[0].t
     at = np.flatnonzero(grid.t == t1)
@@ -161,7 +161,7 @@ def test_a_jump_instant_has_both_samples_in_hybrid_order() -> None:
 
 
 def test_stl_property_reports_robustness_time_and_location() -> None:
-    res, traj = check_stl("always[0, 0.3] (x >= 0.8)")
+    res, _traj = check_stl("always[0, 0.3] (x >= 0.8)")
     # x = 1 - g t^2 / 2 is smallest at t = 0.3 (a grid point? no: the last sample <= 0.3)
     assert not res.holds and res.violation is not None
     viol = res.violation
