@@ -88,7 +88,7 @@ def rtamt_dense(formula: str, t: np.ndarray, signals: dict[str, np.ndarray]) -> 
 def _guard(fn: Callable[[], float]) -> float:
     try:
         return fn()
-    except Exception as exc:  # noqa: BLE001 - report what the library does
+    except Exception as exc:  # report what the library does
         print(f"    rtamt: {type(exc).__name__}: {exc}")
         return math.nan
 
@@ -104,8 +104,9 @@ def accuracy() -> None:
     for formula, exact, _how in CASES:
         g5 = grid_robustness(formula, T, X, ca)
         g25 = grid_robustness(formula, fine_t, fine_x, ca)
-        rd = _guard(lambda: rtamt_discrete(formula.replace(",", ":"), fine_t, {"x": fine_x}, 0.25))
-        rc = _guard(lambda: rtamt_dense(formula.replace(",", ":"), T, {"x": X}))
+        text = formula.replace(",", ":")
+        rd = _guard(lambda text=text: rtamt_discrete(text, fine_t, {"x": fine_x}, 0.25))  # type: ignore[misc]
+        rc = _guard(lambda text=text: rtamt_dense(text, T, {"x": X}))  # type: ignore[misc]
         print(f"  {formula:42s} {exact:7.3g} {g5:7.3g} {g25:8.3g} {rd:8.3g} {rc:8.3g}")
 
 
@@ -166,7 +167,8 @@ def speed(repeat: int) -> None:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()
     accuracy()

@@ -98,6 +98,7 @@ def guided_search(
     seed: int,
     constants: Mapping[str, str | float] | None = None,
     progress: Callable[[], None] | None = None,
+    shrink: bool = True,
 ) -> SearchResult:
     """Minimise ``prop``'s robustness over the varied box for up to ``examples`` runs; shrink
     the first violation with hypothesis."""
@@ -138,8 +139,10 @@ def guided_search(
         failed = exc
     if failed is None:
         return SearchResult(prop.name, prop.kind, True, calls)
-    shrunk = hypothesis_search(prop, builder, varied, examples=examples, seed=seed, constants=constants,
-                               start=failed.values)
+    shrunk = None
+    if shrink:
+        shrunk = hypothesis_search(prop, builder, varied, examples=examples, seed=seed, constants=constants,
+                                   start=failed.values)
     if shrunk is not None and shrunk.counterexample is not None:
         return SearchResult(prop.name, prop.kind, False, calls, shrunk.shrinks, shrunk.counterexample)
     assert failed.result.violation is not None

@@ -290,8 +290,10 @@ def search_property(
     constants: Mapping[str, str | float] | None = None,
     progress: Callable[[], None] | None = None,
     search: str = "random",
+    shrink: bool = True,
 ) -> SearchResult:
-    """Search up to ``examples`` examples for a violation of ``prop`` and shrink it.
+    """Search up to ``examples`` examples for a violation of ``prop`` and shrink it (unless
+    ``shrink=False``).
 
     ``search="random"``: hypothesis draws the examples; ``"guided"``: an optimizer drives
     them by the property's robustness (:func:`~.falsify.guided_search`), and hypothesis shrinks
@@ -300,11 +302,11 @@ def search_property(
         from .falsify import guided_search
 
         return guided_search(prop, builder, varied, examples=examples, seed=seed, constants=constants,
-                             progress=progress)
+                             progress=progress, shrink=shrink)
     if search != "random":
         raise ValueError(f"unknown search {search!r} (random, guided)")
     found = hypothesis_search(prop, builder, varied, examples=examples, seed=seed, constants=constants,
-                              progress=progress)
+                              progress=progress, shrink=shrink)
     assert found is not None
     return found
 
@@ -319,6 +321,7 @@ def hypothesis_search(
     constants: Mapping[str, str | float] | None = None,
     progress: Callable[[], None] | None = None,
     start: Values | None = None,
+    shrink: bool = True,
 ) -> SearchResult | None:
     """Hypothesis search (``start=None``), or, given a failing ``start``, replay it through
     hypothesis' example database and shrink it (``None`` if it does not fail on replay)."""
@@ -339,7 +342,8 @@ def hypothesis_search(
             raise _Found(values, result)
 
     if start is None:
-        test = _settings(examples)(hypothesis_seed(seed)(given(strategy)(body)))
+        phases = (Phase.explicit, Phase.generate) + ((Phase.shrink,) if shrink else ())
+        test = _settings_for(examples, phases)(hypothesis_seed(seed)(given(strategy)(body)))
     else:
         from hypothesis.database import InMemoryExampleDatabase, choices_to_bytes
 
