@@ -98,7 +98,8 @@ def accuracy() -> None:
     fine_t = np.arange(0.0, 4.0 + 1e-12, 0.25)
     fine_x = np.interp(fine_t, T, X)
     print("accuracy: robustness at t=0 on the piecewise-linear signal (0,1),(1,.5),(2,-1),(3,2),(4,3)")
-    print(f"  {'formula':42s} {'exact':>7s} {'grid 5':>7s} {'grid .25':>8s} {'rtamt dt':>8s} {'rtamt ct':>8s}")
+    heads = ("exact", "grid 5", "grid .25", "rtamt dt", "rtamt ct")
+    print(f"  {'formula':42s} " + " ".join(f"{h:>8s}" for h in heads))
     print("  (grid 5: the 5 samples; grid .25 and rtamt dt (discrete time): resampled every 0.25; "
           "rtamt ct: dense time on the 5 samples)")
     for formula, exact, _how in CASES:
@@ -107,7 +108,7 @@ def accuracy() -> None:
         text = formula.replace(",", ":")
         rd = _guard(lambda text=text: rtamt_discrete(text, fine_t, {"x": fine_x}, 0.25))  # type: ignore[misc]
         rc = _guard(lambda text=text: rtamt_dense(text, T, {"x": X}))  # type: ignore[misc]
-        print(f"  {formula:42s} {exact:7.3g} {g5:7.3g} {g25:8.3g} {rd:8.3g} {rc:8.3g}")
+        print(f"  {formula:42s} " + " ".join(f"{v:8.3g}" for v in (exact, g5, g25, rd, rc)))
 
 
 FORMULAS = [

@@ -6,9 +6,12 @@ parameters and initial values with hypothesis, with shrunk counterexamples.
 >>> result = run_campaign(plan, examples=30, seed=1, jobs=2)                 # doctest: +SKIP
 >>> [v.holds for v in result.verdicts]                                       # doctest: +SKIP
 
-Modules: :mod:`.section` (the ``verify:`` schema), :mod:`.properties` (checking one run),
-:mod:`.search` (hypothesis search and shrinking), :mod:`.campaign` (work units, parallel
-runs), :mod:`.report` (JSON and text reports). See ``docs/verification.md``.
+Modules: :mod:`.section` (the ``verify:`` schema), :mod:`.properties` and :mod:`.temporal`
+(checking one run), :mod:`.stl` (STL formulas), :mod:`.robustness` (their semantics),
+:mod:`.sampling` (a run's sample grid and signals, shared by its properties), :mod:`.search`
+(hypothesis search and shrinking), :mod:`.falsify` (robustness-guided search),
+:mod:`.campaign` (work units, parallel runs), :mod:`.dask_backend` (units on Dask),
+:mod:`.report` (JSON and text reports). See ``docs/verification.md``.
 """
 
 from __future__ import annotations

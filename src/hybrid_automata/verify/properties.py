@@ -6,8 +6,12 @@ automaton knows can be used: variables, parameters, inputs, signals (e.g. a plug
 ``gamma_q1``) and the algebraic variables of the active location. ``constants`` (the
 ``verify.constants`` of a spec) are numbers fixed once per run at its initial point.
 
-Kinds (see :mod:`hybrid_automata.verify.section`):
+Kinds (see :mod:`hybrid_automata.verify.section`); the flow kinds (``stl``, ``always``,
+``eventually``, ``invariants``) live in :mod:`.temporal` and share the run's sample grid
+(:mod:`.sampling`):
 
+``stl: FORMULA``
+    A Signal Temporal Logic formula (:mod:`.stl`, semantics in :mod:`.robustness`).
 ``always: COND``
     ``COND`` holds at every checked point of every flow (integrator points, ``points``
     uniformly spaced points per segment and, with ``max_dt``, points at most that far apart)

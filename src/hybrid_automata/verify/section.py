@@ -17,6 +17,7 @@
         - {name: lands, eventually: "x <= 0.01"}
         - {name: few bounces, max_jumps: 5}
         - {name: ends well, termination: [zeno, t_end]}
+        - {name: bounces back, stl: "always (x <= 0.01 implies eventually[0, 0.5] (v > 0))"}
 
 A range is a list of exactly two numbers ``[low, high]`` (floats drawn from the closed
 interval); any other list, or ``{choices: [...]}``, is a set of choices (drawn with

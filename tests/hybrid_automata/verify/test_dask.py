@@ -7,14 +7,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
+import distributed  # noqa: F401  # in the test extra: CI runs these tests
 import pytest
 
 from conftest import FALSE_PROPERTY, TRUE_PROPERTIES, write_ball
 from hybrid_automata.errors import InvalidOptionError
 from hybrid_automata.verify import load_plan, report_json, run_campaign
 from hybrid_automata.verify.dask_backend import parse_dask_address, run_units_on_dask
-
-distributed = pytest.importorskip("distributed")
 
 
 def test_local_cluster_report_is_byte_identical_to_jobs_1(tmp_path: Path) -> None:

@@ -208,3 +208,33 @@ def test_bad_formula_in_a_spec_is_a_file_line_column_error(tmp_path: Path) -> No
     col2 = text[row2].index("nowhere")
     assert any(line.startswith(f"{path}:{row2 + 1}:{col2 + 1}:") and "unknown location" in line
                for line in lines)
+
+
+# -- cross-check against rtamt (the reference monitor; see docs/verification.md) ----------------
+
+RTAMT_FORMULAS = [
+    "always[0,3](x>=0)",
+    "eventually[1,4](x >= 1)",
+    "(x >= -1) until[0,3] (x >= 1.5)",
+    "(x >= -1) until (x >= 1.5)",
+    "always[0,2](eventually[0,2](x >= 0.5))",
+    "not (x >= 0) or x <= 1",
+    "eventually[2,2](x >= 0) implies always(x >= -3)",
+]
+
+
+@pytest.mark.parametrize("formula", RTAMT_FORMULAS)
+def test_robustness_equals_rtamt_discrete_time_on_uniform_samples(formula: str) -> None:
+    import rtamt
+
+    rng = np.random.default_rng(7)
+    t = np.arange(40, dtype=float)
+    x = rng.normal(size=len(t)).round(3)
+    spec = rtamt.StlDiscreteTimeOfflineSpecification()
+    spec.declare_var("x", "float")
+    spec.declare_var("out", "float")
+    spec.spec = "out = " + formula.replace(",", ":")
+    spec.parse()
+    theirs = np.array([v for _, v in spec.evaluate({"time": t.tolist(), "x": x.tolist()})])
+    ours = rob(formula, table(t, x))
+    assert ours.tolist() == theirs.tolist()
