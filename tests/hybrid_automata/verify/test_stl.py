@@ -99,13 +99,10 @@ def test_hand_computed_robustness() -> None:
     assert rob("eventually[1,3](x >= 2.5)", tab).tolist() == [-0.5, 0.5, 0.5, 0.5, -math.inf]
     assert rob("always(x >= 0)", tab)[0] == -1.0 and rob("eventually(x >= 0)", tab)[0] == 3.0
     assert rob("not (x >= 0) or x > 0.75", tab).tolist() == [0.25, -0.25, 1.0, 1.25, 2.25]
-    # x >= 2 until x <= 0: the first sample already fails x >= 2 and the until needs x <= 0 at
-    # some k with x >= 2 on [0, k]: min(x_0 - 2, ...) = -1 at k = 0 ... max over k
+    # f until g at i: max over k >= i of min(g_k, f_i, ..., f_k); here f = x - 2, g = 0.5 - x
     u = rob("(x >= 2) until (x <= 0.5)", tab)
-    # k = 0: min(0.5 - 1, 1 - 2) = -1; k = 1: min(0, -1, -1.5) = -1.5; best -0.5? no: -1 ... exact:
-    expected0 = max(min(0.5 - X[k], *(X[: k + 1] - 2)) for k in range(5))
-    assert u[0] == expected0 == -1.0
-    assert u[3] == max(min(0.5 - X[k], *(X[3: k + 1] - 2)) for k in range(3, 5))
+    assert u[0] == -1.0  # k = 0: min(-0.5, -1); k = 1: min(0, -1, -1.5); later k: f_1 = -1.5 caps
+    assert u[3] == -1.5  # k = 3: min(-1.5, 0); k = 4: min(-2.5, 0, 1)
     bounded = rob("(x >= -2) until[1, 2] (x >= 1.5)", tab)
     # at 0: k in {1, 2}: min(x_k - 1.5, min x[0..k] + 2) -> k=1: -1, k=2: -2.5 -> -1
     assert bounded[0] == -1.0
