@@ -118,7 +118,9 @@ FORMULAS = [
      {"rate": "max(abs(qdot_x), abs(qdot_y), abs(qdot_phi), abs(qdot_q1), abs(qdot_q2), abs(qdot_q3))"}),
     ("always ((q2 >= -0.5) implies eventually[0,5] (position_error <= 1e-6))",
      "always ((q2 >= -0.5) implies eventually[0:5] (err <= 1e-6))", {"q2": "q2", "err": "position_error"}),
-    ("(position_error <= 1e-6) until[0,25] (q2 >= 0)", "(err <= 1e-6) until[0:25] (q2 >= 0)",
+    # rtamt's bounded until is O(n w) in Python: until[0:25] on the 2501 samples did not finish
+    # in 300 s; a 1 s window keeps the benchmark short
+    ("(position_error <= 1e-6) until[0,1] (q2 >= -1.3)", "(err <= 1e-6) until[0:1] (q2 >= -1.3)",
      {"q2": "q2", "err": "position_error"}),
 ]
 
