@@ -349,7 +349,8 @@ def hypothesis_search(
 
         db = InMemoryExampleDatabase()
         key = b"hybrid-automata-verify-replay"
-        choices = [_choice(v.domain, start[k]) for k, v in zip(keys, varied, strict=True)]
+        choices = [_choice(v.domain, start[k]) for k, v in zip(keys, varied, strict=True)
+                   if not _constant(v.domain)]
         db.save(key, choices_to_bytes(choices))
         test = _settings_for(max(examples, 1), (Phase.reuse, Phase.shrink), db)(
             hypothesis_seed(seed)(given(strategy)(body)))
@@ -368,6 +369,12 @@ def hypothesis_search(
     if start is not None:
         return None
     return SearchResult(prop.name, prop.kind, True, counts["calls"])
+
+
+def _constant(domain: Range | Choices) -> bool:
+    """Whether hypothesis draws nothing for ``strategy_for(domain)`` (``sampled_from`` of one
+    value; a one-point float range is still drawn)."""
+    return isinstance(domain, Choices) and len(domain.values) == 1
 
 
 def _choice(domain: Range | Choices, value: Any) -> Any:

@@ -76,3 +76,20 @@ def test_box_coordinates_and_decoding() -> None:
     assert values == {("parameters", "a"): 2.0, ("parameters", "b"): 1.0, ("plugin", "c"): "z"}
     values = _decode(varied, coords, np.array([0.25, 0.5]))
     assert values == {("parameters", "a"): 0.5, ("parameters", "b"): 1.0, ("plugin", "c"): "y"}
+
+
+def test_guided_find_is_shrunk_with_one_point_domains() -> None:
+    from examples import bouncing_ball
+
+    from hybrid_automata.simulate import SimulationOptions
+    from hybrid_automata.verify import AutomatonBuilder, PropertySpec, build_property
+
+    prop = build_property(PropertySpec.model_validate({"name": "s", "always": "v >= -6"}))
+    varied = [Varied("parameters", "e", Range(0.8, 0.8)), Varied("parameters", "g", Choices((9.81,))),
+              Varied("initial", "x", Range(0.5, 3.0)), Varied("parameters", "k", Choices((1, 2, 3)))]
+    builder = AutomatonBuilder(bouncing_ball().with_changes(parameters={"g": 9.81, "e": 0.8, "k": 1.0}),
+                               SimulationOptions(t_end=2.0))
+    res = search_property(prop, builder, varied, examples=20, seed=0, search="guided")
+    assert not res.holds and res.counterexample is not None
+    assert res.shrinks > 0  # hypothesis replayed the optimiser's find and shrank it
+    assert res.counterexample.overrides == {"e": 0.8, "g": 9.81, "x": 2.0, "k": 1}
