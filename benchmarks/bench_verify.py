@@ -4,9 +4,9 @@ For each spec it first runs the campaign in this process (``jobs=1``) counting t
 simulations it makes (every distinct example, shrinking included; properties share runs),
 then times the same campaign with ``--jobs 1`` and ``--jobs 2`` (spawned processes; same
 units, same simulations). The plain baseline is a minimal hand-written ``solve_ivp`` loop of
-the bouncing ball (terminal event on impact, reset, restart; same tolerances and end time)
-over the same number of drop heights, in one process. Medians of ``--repeat`` interleaved
-rounds.
+the bouncing ball (terminal event on impact, reset, restart; same tolerances and end
+time) over the same drop heights, restitutions and numbers of impacts, in one process.
+Medians of ``--repeat`` interleaved rounds.
 
 Run: ``python benchmarks/bench_verify.py [--specs ball,case] [--examples 50] [--repeat 3]``
 """
@@ -28,14 +28,20 @@ from hybrid_automata.verify.search import clear_cache
 SPECS = {"ball": "specs/bouncing_ball.yaml", "case": "specs/fig3_three_states.yaml"}
 
 
-def count_simulations(path: str, examples: int, seed: int, batch_size: int | None) -> int:
+def count_simulations(
+    path: str, examples: int, seed: int, batch_size: int | None
+) -> list[tuple[float, float, int]]:
+    """The campaign's simulations: ``(x0, e, jumps)`` of each (``x0``/``e`` NaN where the
+    automaton has no such name)."""
     plan = load_plan(path)
     real = search_module.simulate
-    calls = {"n": 0}
+    runs: list[tuple[float, float, int]] = []
 
-    def counting(*a: Any, **k: Any) -> Any:
-        calls["n"] += 1
-        return real(*a, **k)
+    def counting(automaton: Any, *a: Any, **k: Any) -> Any:
+        traj = real(automaton, *a, **k)
+        x0 = float(automaton.initial_state.get("x", np.nan))
+        runs.append((x0, float(automaton.parameters.get("e", np.nan)), len(traj.jumps)))
+        return traj
 
     search_module.simulate = counting  # type: ignore[assignment]
     try:
@@ -43,7 +49,7 @@ def count_simulations(path: str, examples: int, seed: int, batch_size: int | Non
         run_campaign(plan, examples=examples, seed=seed, batch_size=batch_size)
     finally:
         search_module.simulate = real  # type: ignore[assignment]
-    return calls["n"]
+    return runs
 
 
 def campaign_time(path: str, examples: int, seed: int, batch_size: int | None, jobs: int) -> float:
@@ -54,8 +60,9 @@ def campaign_time(path: str, examples: int, seed: int, batch_size: int | None, j
     return time.perf_counter() - t0
 
 
-def hand_ball(h0: float, e: float, g: float = 9.81, t_end: float = 10.0) -> int:
-    """The bouncing ball by hand: integrate to the impact, reset, until Zeno or ``t_end``."""
+def hand_ball(h0: float, e: float, jumps_max: int, g: float = 9.81, t_end: float = 10.0) -> int:
+    """The bouncing ball by hand: integrate to the impact, reset; ``jumps_max`` impacts (the
+    project's run of the same drop: same work) or ``t_end``."""
 
     def rhs(_t: float, y: np.ndarray) -> list[float]:
         return [y[1], -g]
@@ -66,15 +73,13 @@ def hand_ball(h0: float, e: float, g: float = 9.81, t_end: float = 10.0) -> int:
     impact.terminal = True  # type: ignore[attr-defined]
     impact.direction = -1  # type: ignore[attr-defined]
     t, y, jumps = 0.0, np.array([h0, 0.0]), 0
-    while t < t_end and jumps < 1000:
+    while t < t_end and jumps < jumps_max:
         sol = solve_ivp(rhs, (t, t_end), y, events=impact, rtol=1e-10, atol=1e-12, dense_output=True)
         if sol.status != 1:
             break
         t = float(sol.t_events[0][0])
         y = np.array([0.0, -e * sol.y_events[0][0][1]])
         jumps += 1
-        if abs(y[1]) < 1e-6:
-            break
     return jumps
 
 
@@ -91,19 +96,19 @@ def main() -> None:
         path = SPECS[key]
         n = args.examples if key == "ball" else args.case_examples
         batch = max(1, n // 4)
-        sims = count_simulations(path, n, args.seed, batch)
+        runs = count_simulations(path, n, args.seed, batch)
+        sims = len(runs)
         times: dict[str, list[float]] = {"jobs 1": [], "jobs 2": [], "hand loop": []}
-        rng = np.random.default_rng(0)
-        drops = rng.uniform(0.5, 3.0, sims)
         for _ in range(args.repeat):
             times["jobs 1"].append(campaign_time(path, n, args.seed, batch, 1))
             times["jobs 2"].append(campaign_time(path, n, args.seed, batch, 2))
             if key == "ball":
                 t0 = time.perf_counter()
-                for h in drops:
-                    hand_ball(float(h), 0.8)
+                for h0, e, jumps in runs:
+                    hand_ball(h0, e, jumps)
                 times["hand loop"].append(time.perf_counter() - t0)
-        print(f"{path}: --examples {n} --batch-size {batch} --seed {args.seed}: {sims} simulations")
+        print(f"{path}: --examples {n} --batch-size {batch} --seed {args.seed}: {sims} simulations, "
+              f"{sum(r[2] for r in runs)} jumps")
         for name, ts in times.items():
             if ts:
                 med = statistics.median(ts)
