@@ -4,7 +4,8 @@ The JSON is ``{"properties": [{"name", "holds", "examples", "counterexample", "r
 ...}], ...}`` where ``counterexample`` is ``null`` or ``{"parameters": {...}, "initial":
 {...}, "t": float, "location": str, ...}``; extra keys (``kind``, ``shrinks``, the
 violation's ``value``, ``message`` and ``state``; top-level ``spec``, ``seed``,
-``examples_requested``, ``holds``) may be added, never removed. Nothing in it depends on the
+``examples_requested``, ``holds``, ``failed_units`` when a unit kept failing) may be added,
+never removed. Nothing in it depends on the
 number of jobs or on wall-clock time, so equal seeds give byte-identical reports.
 """
 
