@@ -76,9 +76,18 @@ def taliro(plan: Plan, prop: Any, seed: int, budget: int) -> tuple[int | None, i
     return calls["first"], calls["n"]
 
 
-def ours(plan: Plan, prop: Any, seed: int, budget: int, search: str) -> tuple[int | None, int]:
+def ours(
+    plan: Plan, prop: Any, seed: int, budget: int, search: str, verbose: bool = False
+) -> tuple[int | None, int]:
+    count = {"n": 0}
+
+    def tick() -> None:
+        count["n"] += 1
+        if verbose and count["n"] % 10 == 0:
+            print(f"    ... {count['n']} runs", flush=True)
+
     res = search_property(prop, plan.builder, plan.varied, examples=budget, seed=seed,
-                          constants=plan.section.constants, search=search, shrink=False)
+                          constants=plan.section.constants, search=search, shrink=False, progress=tick)
     return (None if res.holds else res.examples), res.examples
 
 
@@ -89,6 +98,8 @@ def main() -> None:
     parser.add_argument("--methods", default="random,guided,taliro")
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--budget", type=int, default=200)
+    parser.add_argument("--first-seed", type=int, default=0)
+    parser.add_argument("--verbose", action="store_true", help="print every 10th run")
     args = parser.parse_args()
     for system in args.systems.split(","):
         path, name = SYSTEMS[system]
@@ -97,14 +108,14 @@ def main() -> None:
         print(f"{system}: {path} / {name!r}, budget {args.budget} runs, seeds 0..{args.seeds - 1}",
               flush=True)
         table: dict[str, list[tuple[int | None, float]]] = {m: [] for m in args.methods.split(",")}
-        for seed in range(args.seeds):
+        for seed in range(args.first_seed, args.first_seed + args.seeds):
             for method in table:
                 clear_cache()
                 t0 = time.perf_counter()
                 if method == "taliro":
                     first, _n = taliro(plan, prop, seed, args.budget)
                 else:
-                    first, _n = ours(plan, prop, seed, args.budget, method)
+                    first, _n = ours(plan, prop, seed, args.budget, method, args.verbose)
                 dt = time.perf_counter() - t0
                 table[method].append((first, dt))
                 print(f"  seed {seed} {method:7s} first counterexample at run {first} ({dt:.1f} s)",
