@@ -9,9 +9,11 @@ tolerance for ``continuous``, the jumps left for ``max_jumps``), seeded; every e
 one simulation and a run that fails stops it at once. When the optimiser ends before the
 budget, it restarts with the next seed. Runs are the same cached runs as the random search's.
 
-Why dual annealing: on the ball's narrow failure (``v >= -7.6``, 2 % of the range) it found a
-violation within 9 runs for each of 5 seeds, where differential evolution (Sobol population of
-16) needed 2 to 69 (see docs/verification.md).
+Dual annealing was preferred to differential evolution (Sobol population of 16) after a small
+experiment on the ball's narrow failure (``v >= -7.6``, 2 % of the range), where it needed far
+fewer runs. On the case study it finds the joint-rate cascade in 3 of 5 seeds within 200 runs,
+PSY-TaLiRo's annealing without local search in 5 of 5 (``benchmarks/bench_falsify.py``,
+docs/verification.md): ``no_local_search=True`` is the next thing to measure.
 
 The first failing point is then handed to hypothesis through an in-memory example database
 (phases *reuse* and *shrink*): hypothesis replays it and shrinks it exactly as it shrinks
