@@ -6,9 +6,12 @@ parameters and initial values with hypothesis, with shrunk counterexamples.
 >>> result = run_campaign(plan, examples=30, seed=1, jobs=2)                 # doctest: +SKIP
 >>> [v.holds for v in result.verdicts]                                       # doctest: +SKIP
 
-Modules: :mod:`.section` (the ``verify:`` schema), :mod:`.properties` (checking one run),
-:mod:`.search` (hypothesis search and shrinking), :mod:`.campaign` (work units, parallel
-runs), :mod:`.report` (JSON and text reports). See ``docs/verification.md``.
+Modules: :mod:`.section` (the ``verify:`` schema), :mod:`.properties` and :mod:`.temporal`
+(checking one run), :mod:`.stl` (STL formulas), :mod:`.robustness` (their semantics),
+:mod:`.sampling` (a run's sample grid and signals, shared by its properties), :mod:`.search`
+(hypothesis search and shrinking), :mod:`.falsify` (robustness-guided search),
+:mod:`.campaign` (work units, parallel runs), :mod:`.dask_backend` (units on Dask),
+:mod:`.report` (JSON and text reports). See ``docs/verification.md``.
 """
 
 from __future__ import annotations
@@ -33,13 +36,17 @@ from .properties import (
     MaxJumpsProperty,
     Property,
     PropertyResult,
+    StlProperty,
     TerminationProperty,
     Violation,
     build_property,
+    build_stl_property,
     evaluate_constants,
     robustness,
 )
 from .report import report_dict, report_json, report_text, write_report
+from .robustness import Evaluation, evaluate
+from .sampling import RunSignals, SampleGrid, SignalTable
 from .search import (
     AutomatonBuilder,
     Counterexample,
@@ -51,6 +58,7 @@ from .search import (
     strategy_for,
 )
 from .section import Choices, PropertySpec, Range, Varied, VerifySection, check_names, parse_verify_section
+from .stl import Formula, StlSyntaxError, parse_stl
 
 __all__ = [
     "AlwaysProperty",
@@ -59,7 +67,9 @@ __all__ = [
     "Choices",
     "ContinuousProperty",
     "Counterexample",
+    "Evaluation",
     "EventuallyProperty",
+    "Formula",
     "InvariantsProperty",
     "MaxJumpsProperty",
     "Plan",
@@ -68,8 +78,13 @@ __all__ = [
     "PropertySpec",
     "PropertyVerdict",
     "Range",
+    "RunSignals",
+    "SampleGrid",
     "SearchResult",
+    "SignalTable",
     "SpecBuilder",
+    "StlProperty",
+    "StlSyntaxError",
     "TerminationProperty",
     "Varied",
     "VerifySection",
@@ -77,11 +92,14 @@ __all__ = [
     "WorkUnit",
     "automaton_namespace",
     "build_property",
+    "build_stl_property",
     "check_names",
+    "evaluate",
     "evaluate_constants",
     "load_plan",
     "make_units",
     "merge_results",
+    "parse_stl",
     "parse_verify_section",
     "report_dict",
     "report_json",

@@ -20,16 +20,19 @@ from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..errors import SpecError
+from ..errors import InvalidOptionError, SpecError
 from ..expressions import RESERVED
 from ..model import HybridAutomaton
+from ..spec.yaml_source import format_path
+from .dask_backend import UnitFailure
 from .properties import Property, build_property
 from .search import SearchResult, SpecBuilder, reproduce_command, search_property
-from .section import Varied, VerifySection, check_names, parse_verify_section
+from .section import Path, Varied, VerifySection, check_names, parse_verify_section
 
 __all__ = [
     "BATCH_SEED_STRIDE",
     "DEFAULT_BATCHES",
+    "SEARCHES",
     "CampaignResult",
     "Plan",
     "PropertyVerdict",
@@ -41,6 +44,9 @@ __all__ = [
     "run_campaign",
     "run_unit",
 ]
+
+#: The search strategies of ``--search``.
+SEARCHES: tuple[str, ...] = ("random", "guided")
 
 #: Seed of batch ``k`` of a property: ``seed + k * BATCH_SEED_STRIDE``.
 BATCH_SEED_STRIDE = 1_000_003
@@ -96,9 +102,35 @@ def load_plan(
                                    key_error=lambda p, m: spec.source.error(p, m, key=True))
     m = spec.automaton
     check_names(section, parameters=m.parameters, variables=m.variables, namespace=automaton_namespace(m),
-                error=spec.error)
+                error=spec.error, locations=[loc.name for loc in m.locations],
+                formula_error=_formula_error(spec))
     props = tuple(build_property(p) for p in section.properties)
     return Plan(spec_path, section, props, tuple(section.varied()), _override_items(overrides), t_end)
+
+
+def _formula_error(spec: Any) -> Callable[[Path, int, str], str]:
+    """Formats an STL syntax error at ``file:line:column`` of the offending character when the
+    formula is a one-line scalar, else at the formula's node."""
+    try:
+        with open(spec.path, encoding="utf-8") as fh:
+            lines = fh.read().splitlines()
+    except (OSError, TypeError, UnicodeDecodeError):
+        lines = []
+
+    def fmt(path: Path, offset: int, message: str) -> str:
+        line, col = spec.locate(path)
+        formula = spec.document
+        for key in path:
+            formula = formula[key]
+        text = lines[line - 1] if 0 < line <= len(lines) else ""
+        start = col - 1
+        if text[start:start + 1] in ("'", '"'):
+            start += 1
+        if "\n" in formula or text[start:start + len(formula)] != formula:
+            return spec.error(path, message)
+        return f"{spec.path}:{line}:{start + offset + 1}: {format_path(path)}: {message}"
+
+    return fmt
 
 
 @dataclass(frozen=True)
@@ -111,6 +143,7 @@ class WorkUnit:
     seed: int
     overrides: tuple[tuple[str, str], ...] = ()
     t_end: float | None = None
+    search: str = "random"
 
 
 #: Batches a search is cut into when no batch size is given (fixed, so that ``--jobs`` never
@@ -118,16 +151,20 @@ class WorkUnit:
 DEFAULT_BATCHES = 4
 
 
-def make_units(plan: Plan, examples: int, seed: int, batch_size: int | None = None) -> list[WorkUnit]:
+def make_units(
+    plan: Plan, examples: int, seed: int, batch_size: int | None = None, search: str = "random"
+) -> list[WorkUnit]:
     """Units in a fixed order (by batch): ``batch_size`` examples each, or ``examples`` cut into
     :data:`DEFAULT_BATCHES` batches. Batch ``k`` searches with seed ``seed + k *
-    BATCH_SEED_STRIDE``."""
+    BATCH_SEED_STRIDE``; ``search`` is ``random`` or ``guided``."""
+    if search not in SEARCHES:
+        raise InvalidOptionError(f"--search must be one of {', '.join(SEARCHES)}, got {search!r}")
     size = batch_size if batch_size is not None else math.ceil(examples / DEFAULT_BATCHES)
     size = max(1, min(size, examples))
     n_batches = math.ceil(examples / size)
     return [
         WorkUnit(plan.spec_path, k, min(size, examples - k * size), seed + k * BATCH_SEED_STRIDE,
-                 plan.overrides, plan.t_end)
+                 plan.overrides, plan.t_end, search)
         for k in range(n_batches)
     ]
 
@@ -146,7 +183,7 @@ def run_unit(unit: WorkUnit, progress: Callable[[], None] | None = None) -> list
         _PLANS[key] = plan
     return [
         search_property(prop, plan.builder, plan.varied, examples=unit.examples, seed=unit.seed,
-                        constants=plan.section.constants, progress=progress)
+                        constants=plan.section.constants, progress=progress, search=unit.search)
         for prop in plan.properties
     ]
 
@@ -185,10 +222,12 @@ class CampaignResult:
     examples: int
     verdicts: tuple[PropertyVerdict, ...]
     extra: dict[str, Any] = field(default_factory=dict)
+    #: Units that kept failing (worker errors), in batch order; their examples are missing.
+    failures: tuple[UnitFailure, ...] = ()
 
     @property
     def holds(self) -> bool:
-        return all(v.holds for v in self.verdicts)
+        return not self.failures and all(v.holds for v in self.verdicts)
 
 
 def merge_results(
@@ -220,17 +259,30 @@ def run_campaign(
     jobs: int = 1,
     batch_size: int | None = None,
     progress: Callable[[int], None] | None = None,
+    search: str = "random",
+    dask: str | None = None,
 ) -> CampaignResult:
-    """Check every property of ``plan``; ``jobs > 1`` uses spawned worker processes.
+    """Check every property of ``plan``: in this process (``jobs=1``), in ``jobs`` spawned
+    worker processes, or on Dask (``dask``: a scheduler address or ``local[:N]``, see
+    :mod:`.dask_backend`). The report does not depend on which.
 
-    ``progress(n)`` is called with the number of examples just completed.
+    ``progress(n)`` is called with the number of examples just completed. A unit that fails
+    (an error in a worker, retried once locally, ``retries=2`` on Dask) is reported in
+    ``CampaignResult.failures``.
     """
     n = examples if examples is not None else plan.section.examples
     s = seed if seed is not None else plan.section.seed
-    units = make_units(plan, n, s, batch_size)
+    units = make_units(plan, n, s, batch_size, search)
     _PLANS.setdefault((plan.spec_path, plan.overrides, plan.t_end), plan)
     results: list[list[SearchResult] | None] = [None] * len(units)
-    if jobs <= 1 or len(units) == 1:
+    failures: list[UnitFailure] = []
+    per_unit = len(plan.properties)
+    if dask is not None:
+        from .dask_backend import run_units_on_dask
+
+        done_cb = (lambda k: progress(units[k].examples * per_unit)) if progress is not None else None
+        results, failures = run_units_on_dask(units, dask, progress=done_cb)
+    elif jobs <= 1 or len(units) == 1:
         tick = (lambda: progress(1)) if progress is not None else None
         for k, unit in enumerate(units):
             results[k] = run_unit(unit, tick)
@@ -242,8 +294,17 @@ def run_campaign(
             }
             for fut in as_completed(futures):
                 k = futures[fut]
-                results[k] = fut.result()
+                try:
+                    results[k] = fut.result()
+                except Exception as exc:
+                    try:
+                        results[k] = run_unit(units[k])
+                    except Exception as again:
+                        failures.append(UnitFailure(units[k].batch, f"{type(again).__name__}: {again}"
+                                                    f" (first attempt: {type(exc).__name__}: {exc})"))
                 if progress is not None:
-                    progress(units[k].examples * len(plan.properties))
-    done = [r for r in results if r is not None]
-    return CampaignResult(plan.spec_path, s, n, tuple(merge_results(plan, units, done)))
+                    progress(units[k].examples * per_unit)
+    ok = [(u, r) for u, r in zip(units, results, strict=True) if r is not None]
+    verdicts = merge_results(plan, [u for u, _ in ok], [r for _, r in ok])
+    failures.sort(key=lambda f: f.batch)
+    return CampaignResult(plan.spec_path, s, n, tuple(verdicts), failures=tuple(failures))

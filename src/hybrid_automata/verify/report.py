@@ -4,7 +4,8 @@ The JSON is ``{"properties": [{"name", "holds", "examples", "counterexample", "r
 ...}], ...}`` where ``counterexample`` is ``null`` or ``{"parameters": {...}, "initial":
 {...}, "t": float, "location": str, ...}``; extra keys (``kind``, ``shrinks``, the
 violation's ``value``, ``message`` and ``state``; top-level ``spec``, ``seed``,
-``examples_requested``, ``holds``) may be added, never removed. Nothing in it depends on the
+``examples_requested``, ``holds``, ``failed_units`` when a unit kept failing) may be added,
+never removed. Nothing in it depends on the
 number of jobs or on wall-clock time, so equal seeds give byte-identical reports.
 """
 
@@ -21,13 +22,16 @@ __all__ = ["report_dict", "report_json", "report_text", "write_report"]
 
 def report_dict(result: CampaignResult) -> dict[str, Any]:
     """The JSON contract as plain data."""
-    return {
+    out: dict[str, Any] = {
         "spec": result.spec_path,
         "seed": result.seed,
         "examples_requested": result.examples,
         "holds": result.holds,
         "properties": [v.to_dict() for v in result.verdicts],
     }
+    if result.failures:
+        out["failed_units"] = [f.to_dict() for f in result.failures]
+    return out
 
 
 def report_json(result: CampaignResult, indent: int | None = 2) -> str:
@@ -65,6 +69,10 @@ def report_text(result: CampaignResult) -> str:
             lines.append(f"          violation: {viol.message}")
             lines.append(f"          reproduce: {v.reproduce}")
     n_bad = sum(not v.holds for v in result.verdicts)
+    for f in result.failures:
+        lines.append(f"  FAILED  unit (batch {f.batch}): {f.error}")
     lines.append(f"{len(result.verdicts) - n_bad} of {len(result.verdicts)} properties hold"
-                 + (f"; {n_bad} refuted" if n_bad else ""))
+                 + (f"; {n_bad} refuted" if n_bad else "")
+                 + (f"; {len(result.failures)} unit(s) failed, their examples are not checked"
+                    if result.failures else ""))
     return "\n".join(lines)
