@@ -126,26 +126,9 @@ def _states(seg: Segment, grid: FloatArray, nv: int) -> FloatArray:
 
 
 def _dense_many(dense: Any, tt: FloatArray) -> Any:
-    """``dense`` at all of ``tt`` in one call (an ``OdeSolution`` takes arrays and returns
-    ``(n, len(tt))``), or ``None`` when it does not take arrays. A dense output the simulator
-    stitched from two (``merged(t, a, b, t_split)``: ``a`` up to ``t_split``, ``b`` after) is
-    split and each part called once."""
-    parts = getattr(dense, "__defaults__", None)
-    if (parts is not None and len(parts) == 3 and callable(parts[0]) and callable(parts[1])
-            and isinstance(parts[2], float)):
-        a, b, t_split = parts
-        left = tt <= t_split
-        va = _dense_many(a, tt[left]) if left.any() else np.empty((0, 0))
-        vb = _dense_many(b, tt[~left]) if (~left).any() else np.empty((0, 0))
-        if va is None or vb is None:
-            return None
-        va = va if left.any() else np.empty((vb.shape[0], 0))
-        vb = vb if (~left).any() else np.empty((va.shape[0], 0))
-        if va.shape[0] != vb.shape[0]:
-            return None
-        out = np.empty((va.shape[0], len(tt)))
-        out[:, left], out[:, ~left] = va, vb
-        return out
+    """``dense`` at all of ``tt`` in one call (an ``OdeSolution`` and the simulator's
+    ``PiecewiseDense`` take arrays and return ``(n, len(tt))``), or ``None`` when it does not
+    take arrays."""
     try:
         values = np.asarray(dense(tt), dtype=float)
     except (TypeError, ValueError, IndexError):
