@@ -14,11 +14,12 @@ from collections.abc import Sequence
 
 from . import __version__
 from .errors import HybridAutomatonError, SpecError
-from .plugins import command_entry_points
 
-__all__ = ["EXIT_FAILED", "EXIT_INVALID", "EXIT_OK", "build_parser", "main"]
+__all__ = ["EXIT_FAILED", "EXIT_INTERRUPTED", "EXIT_INVALID", "EXIT_OK", "build_parser", "main"]
 
 EXIT_OK, EXIT_FAILED, EXIT_INVALID = 0, 1, 2
+#: Exit code after Ctrl-C (128 + SIGINT), as shells report it.
+EXIT_INTERRUPTED = 130
 
 EPILOG = """examples:
   hybrid validate specs/bouncing_ball.yaml
@@ -38,6 +39,9 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``hybrid`` parser with every sub-command of the entry-point group."""
+    from .plugins import command_entry_points  # imports the model (sympy): inside main's Ctrl-C guard
+
     parser = _Parser(
         prog="hybrid",
         description="Define, simulate, draw and verify hybrid automata.",
@@ -56,6 +60,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``hybrid`` with ``argv`` (default: ``sys.argv[1:]``); return the exit code.
+
+    Ctrl-C at any point (imports of the sub-commands included) ends with one line and 130.
+    """
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        print("hybrid: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     handler = getattr(args, "handler", None)
@@ -71,9 +87,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     except HybridAutomatonError as exc:
         print(f"hybrid: error: {exc}", file=sys.stderr)
         return EXIT_INVALID
-    except KeyboardInterrupt:
-        print("hybrid: interrupted", file=sys.stderr)
-        return 130
     except BrokenPipeError:
         return EXIT_OK
 

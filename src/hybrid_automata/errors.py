@@ -20,6 +20,7 @@ __all__ = [
     "InvalidInitialStateError",
     "InvalidOptionError",
     "ModelError",
+    "OutputError",
     "PluginError",
     "SimulationError",
     "SpecError",
@@ -115,6 +116,17 @@ class SpecError(HybridAutomatonError):
     def __init__(self, errors: list[str]) -> None:
         self.errors = list(errors)
         super().__init__("\n".join(self.errors))
+
+
+class OutputError(HybridAutomatonError, OSError):
+    """An output file cannot be written. The message names the path the user gave; it is an
+    ``OSError`` too, so callers that tolerate failed writes keep working."""
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message)
+
+    def __str__(self) -> str:
+        return str(self.args[0]) if self.args else ""
 
 
 class PluginError(HybridAutomatonError):

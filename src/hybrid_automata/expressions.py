@@ -15,6 +15,10 @@ names the expression and the offending part. User text is never passed to ``eval
 checked AST is rebuilt as a sympy tree, and only sympy's own code printer generates the
 numpy callable.
 
+Limits: at most :data:`MAX_EXPRESSION_LENGTH` characters and :data:`MAX_EXPRESSION_DEPTH`
+levels of nesting (a chain ``a + b - c + ...`` or ``a * b / c ...`` is one level however long);
+every number must be a finite float (no integer beyond the float range).
+
 Boolean expressions are turned into :class:`Condition` trees in negation normal form whose
 leaves are :class:`Atom` objects ``s(t, x) >= 0`` (or ``> 0``, ``== 0``, ``!= 0``): each atom's
 signed function ``s`` becomes one solver event.
@@ -43,6 +47,8 @@ from .errors import (
 __all__ = [
     "CONSTANTS",
     "FUNCTIONS",
+    "MAX_EXPRESSION_DEPTH",
+    "MAX_EXPRESSION_LENGTH",
     "RESERVED",
     "And",
     "Atom",
@@ -77,6 +83,13 @@ FUNCTIONS: dict[str, tuple[Any, tuple[int, ...]]] = {
 
 #: Named constants.
 CONSTANTS: dict[str, Any] = {"pi": sympy.pi}
+
+#: Longest expression text, in characters.
+MAX_EXPRESSION_LENGTH = 10_000
+
+#: Deepest nesting of an expression (parentheses, unary operators, powers, calls, not);
+#: a left-to-right chain of ``+ -`` or of ``* /`` counts as one level.
+MAX_EXPRESSION_DEPTH = 50
 
 #: Names no user element may take: functions, constants and the time ``t``.
 RESERVED: frozenset[str] = frozenset(FUNCTIONS) | frozenset(CONSTANTS) | {"t"}
@@ -258,6 +271,8 @@ class _Translator:
             return sympy.Integer(value) if isinstance(value, int) else sympy.Float(value)
         if isinstance(node, ast.Name):
             return self.name(node)
+        if isinstance(node, ast.BinOp) and _family(node.op) is not None:
+            return self.chain(node)
         if isinstance(node, ast.BinOp):
             op = _BINOPS.get(type(node.op))
             if op is None:
@@ -283,6 +298,24 @@ class _Translator:
         if isinstance(node, ast.Compare | ast.BoolOp):
             raise self.forbidden(node, "a comparison or logical operator where a number is expected")
         raise self.forbidden(node, self._describe(node))
+
+    def chain(self, node: ast.BinOp) -> sympy.Expr:
+        """``a + b - c ...`` or ``a * b / c ...``: walk the left spine without recursion."""
+        family = _family(node.op)
+        spine: list[ast.BinOp] = []
+        left: ast.expr = node
+        while isinstance(left, ast.BinOp) and _family(left.op) == family:
+            spine.append(left)
+            left = left.left
+        terms = [self.number(left)]
+        for op_node in reversed(spine):
+            right = self.number(op_node.right)
+            if isinstance(op_node.op, ast.Sub):
+                right = -right
+            elif isinstance(op_node.op, ast.Div):
+                right = 1 / right
+            terms.append(right)
+        return sympy.Add(*terms) if family == "add" else sympy.Mul(*terms)
 
     def name(self, node: ast.Name) -> sympy.Expr:
         ident = node.id
@@ -399,6 +432,52 @@ class _Translator:
         return Expression(str(sym), sympy.sympify(sym))
 
 
+def _family(op: ast.operator) -> str | None:
+    """``"add"`` for ``+ -``, ``"mul"`` for ``* /``, else ``None``."""
+    if isinstance(op, ast.Add | ast.Sub):
+        return "add"
+    if isinstance(op, ast.Mult | ast.Div):
+        return "mul"
+    return None
+
+
+def _depth(tree: ast.AST) -> int:
+    """Nesting depth of ``tree`` (iterative; a ``+ -`` or ``* /`` chain is one level)."""
+    deepest = 0
+    stack: list[tuple[ast.AST, int]] = [(tree, 1)]
+    while stack:
+        node, depth = stack.pop()
+        deepest = max(deepest, depth)
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, ast.expr_context):
+                continue
+            same = (
+                isinstance(node, ast.BinOp) and child is node.left and isinstance(child, ast.BinOp)
+                and _family(node.op) is not None and _family(node.op) == _family(child.op)
+            )
+            stack.append((child, depth if same else depth + 1))
+    return deepest
+
+
+def _check_numbers(sym: sympy.Basic, text: str, where: str) -> None:
+    """Every number in ``sym`` must be a finite float (a huge integer is not)."""
+    for number in sym.atoms(sympy.Number):
+        try:
+            ok = math.isfinite(float(number))
+        except (OverflowError, TypeError, ValueError):
+            ok = False
+        if not ok and number not in (sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
+            raise ExpressionError(
+                f"{where + ': ' if where else ''}expression {_short(text)!r}: a number outside the "
+                "floating-point range (about ±1.8e308)"
+            )
+
+
+def _short(text: str, limit: int = 80) -> str:
+    """``text`` cut to ``limit`` characters for messages."""
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
 _OP_TEXT: dict[type[ast.cmpop], str] = {
     ast.GtE: ">=",
     ast.Gt: ">",
@@ -415,15 +494,30 @@ def _parse(text: str, where: str) -> ast.expr:
         raise ExpressionSyntaxError(
             f"{where + ': ' if where else ''}expected an expression as text, got {text!r}"
         )
-    if len(text) > 10_000:
-        raise ExpressionSyntaxError(f"{where + ': ' if where else ''}expression is too long")
+    prefix = f"{where}: " if where else ""
+    if len(text) > MAX_EXPRESSION_LENGTH:
+        raise ExpressionSyntaxError(
+            f"{prefix}expression {_short(text)!r} is too long ({len(text)} characters; "
+            f"at most {MAX_EXPRESSION_LENGTH})"
+        )
     try:
         tree = ast.parse(text.strip(), mode="eval")
     except SyntaxError as exc:
         col = f" at column {exc.offset}" if exc.offset else ""
         raise ExpressionSyntaxError(
-            f"{where + ': ' if where else ''}expression {text!r} does not parse{col}: {exc.msg}"
+            f"{prefix}expression {_short(text)!r} does not parse{col}: {exc.msg}"
         ) from None
+    except (RecursionError, MemoryError):
+        raise ExpressionSyntaxError(
+            f"{prefix}expression {_short(text)!r} is nested too deeply to parse "
+            f"(at most {MAX_EXPRESSION_DEPTH} levels)"
+        ) from None
+    depth = _depth(tree.body)
+    if depth > MAX_EXPRESSION_DEPTH:
+        raise ExpressionSyntaxError(
+            f"{prefix}expression {_short(text)!r} is nested too deeply ({depth} levels; "
+            f"at most {MAX_EXPRESSION_DEPTH})"
+        )
     return tree.body
 
 
@@ -447,20 +541,11 @@ def parse_expression(
     stripped = text.strip() if isinstance(text, str) else text
     node = _parse(stripped, where)
     tr = _Translator(stripped, None if known is None else {k: "" for k in known}, where)
-    sym = tr.number(node)
-    if sym.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
-        raise ExpressionError(
-            f"{where + ': ' if where else ''}expression {text!r} is undefined (division by zero?)"
-        )
-    if not sym.free_symbols:
-        try:
-            value = complex(sym.evalf())
-        except (TypeError, ValueError, OverflowError):
-            value = complex(math.nan)
-        if value.imag != 0 or not math.isfinite(value.real):
-            raise ExpressionError(
-                f"{where + ': ' if where else ''}expression {text!r} is not a finite real number"
-            )
+    try:
+        sym = tr.number(node)
+    except RecursionError:
+        raise _too_complex(stripped, where) from None
+    _check_value(sym, stripped, where)
     return Expression(stripped, sym)
 
 
@@ -476,4 +561,64 @@ def parse_condition(text: str | bool, known: Iterable[str] | None = None, where:
     stripped = text.strip() if isinstance(text, str) else text
     node = _parse(stripped, where)
     tr = _Translator(stripped, None if known is None else {k: "" for k in known}, where)
-    return tr.condition(node)
+    try:
+        cond = tr.condition(node)
+    except RecursionError:
+        raise _too_complex(stripped, where) from None
+    for atom in condition_atoms(cond):
+        _check_value(atom.s.sym, stripped, where)
+    return cond
+
+
+def _check_value(sym: sympy.Basic, text: str, where: str, context: str = "") -> None:
+    """Reject ``sym`` when it is undefined (division by zero), holds an out-of-range number,
+    or is a constant that is not a finite real number; ``context`` ends the message."""
+    _check_numbers(sym, text, where)
+    prefix = f"{where}: " if where else ""
+    if sym.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
+        raise ExpressionError(
+            f"{prefix}expression {_short(text)!r} is undefined{context} (division by zero?)"
+        )
+    if sym.free_symbols:
+        try:
+            never_real = sym.is_extended_real is False
+        except RecursionError:  # pragma: no cover - the depth limit keeps trees small
+            never_real = False
+        if never_real:
+            raise ExpressionError(f"{prefix}expression {_short(text)!r} is never a real number{context}")
+    else:
+        try:
+            value = complex(sym.evalf())
+        except (TypeError, ValueError, OverflowError, RecursionError):
+            value = complex(math.nan)
+        if value.imag != 0 or not math.isfinite(value.real):
+            shown = f" (it evaluates to {value:.6g})" if math.isfinite(abs(value)) else ""
+            raise ExpressionError(
+                f"{prefix}expression {_short(text)!r} is not a finite real number{context}{shown}"
+            )
+
+
+def check_with_constants(expr: Expression, constants: Mapping[str, float], where: str = "") -> None:
+    """Raise :class:`ExpressionError` when ``expr`` becomes undefined (``x/(a-b)`` with
+    ``a = b``), or a constant that is not a finite real number (``log(-k)`` with ``k > 0``),
+    once ``constants`` (parameters) are substituted. The message names the expression and
+    the constants it uses."""
+    used = {k: v for k, v in constants.items() if k in expr.names}
+    if not used:
+        return
+    try:
+        sym = expr.substitute(used)
+    except RecursionError:
+        raise _too_complex(expr.text, where) from None
+    shown = ", ".join(f"{k} = {v:.6g}" for k, v in sorted(used.items()))
+    _check_value(sym, expr.text, where, f" with {shown}")
+
+
+__all__ += ["check_with_constants"]
+
+
+def _too_complex(text: str, where: str) -> ExpressionError:
+    return ExpressionError(
+        f"{where + ': ' if where else ''}expression {_short(text)!r} is too complex to translate "
+        f"(nest it less deeply than {MAX_EXPRESSION_DEPTH} levels)"
+    )

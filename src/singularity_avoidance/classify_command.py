@@ -7,8 +7,9 @@ pretty-printed and as LaTeX (``--brief`` omits them). ``--json`` writes a list o
 "gamma"}`` rows -- ``det_initial`` is det Ns at the initial posture, ``state`` the name of
 the spec state with this secondary set (or null) and ``gamma`` its γ at the initial posture
 (or null). ``--latex`` writes a LaTeX ``tabular``. ``-`` means standard output (the table is
-then not printed). Files are written atomically. Exit codes: 0 ok, 1 an output file could
-not be written; invalid input raises a ``HybridAutomatonError`` (the CLI exits 2).
+then not printed). Output paths are checked before the work; files are written atomically,
+both or neither. Exit codes: 0 ok; invalid input or an unwritable output path raises a
+``HybridAutomatonError`` (the CLI exits 2).
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from typing import Any
 
 import sympy as sp
 
-from hybrid_automata.io import atomic_write_text
+from hybrid_automata.io import StagedOutputs, check_outputs
 from singularity_avoidance.cache import DeterminantCache
 from singularity_avoidance.spec import RobotDocument, load_robot_document
 from singularity_avoidance.states import (
@@ -134,15 +135,16 @@ def latex_table(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
-def _emit(target: str, text: str) -> None:
+def _emit(target: str, text: str, staged: StagedOutputs) -> None:
     if target == "-":
         sys.stdout.write(text if text.endswith("\n") else text + "\n")
     else:
-        atomic_write_text(Path(target), text)
+        staged.write_text(target, text)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``hybrid classify``; return the exit code."""
+    check_outputs([("--json", args.json), ("--latex", args.latex)])  # before the work
     document = load_robot_document(args.spec)
     cache = None if getattr(args, "no_cache", False) else DeterminantCache()
     sets, rows = classify_document(document, cache=cache)
@@ -156,12 +158,9 @@ def run(args: argparse.Namespace) -> int:
         if not getattr(args, "brief", False):
             print()
             print(_details(sets))
-    try:
+    with StagedOutputs() as staged:  # both files or neither
         if args.json is not None:
-            _emit(args.json, json.dumps(rows, indent=2) + "\n")
+            _emit(args.json, json.dumps(rows, indent=2) + "\n", staged)
         if args.latex is not None:
-            _emit(args.latex, latex_table(rows))
-    except OSError as exc:
-        print(f"hybrid classify: cannot write output: {exc}", file=sys.stderr)
-        return 1
+            _emit(args.latex, latex_table(rows), staged)
     return 0

@@ -23,7 +23,7 @@ from importlib.resources import files
 from pathlib import Path
 from typing import Any
 
-from hybrid_automata.io import atomic_write_text, json_safe
+from hybrid_automata.io import atomic_write_text, check_output_dir, json_safe
 from hybrid_automata.simulate import SimulationOptions, simulate
 from hybrid_automata.spec import load_spec
 
@@ -92,10 +92,7 @@ def _table(rows: Sequence[dict[str, Any]]) -> str:
 
 def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        from hybrid_automata.errors import InvalidOptionError
-
-        raise InvalidOptionError(f"--out {out} exists and is not a directory")
+    check_output_dir("--out", out)  # before the (long) runs
     out.mkdir(parents=True, exist_ok=True)
     chosen = [s for s in SCENARIOS if not args.scenario or s.name in args.scenario]
     rows: list[dict[str, Any]] = []

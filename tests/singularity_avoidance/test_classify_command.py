@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from hybrid_automata.errors import HybridAutomatonError, SpecError
+from hybrid_automata.errors import HybridAutomatonError, OutputError, SpecError
 from singularity_avoidance.classify_command import register
 
 
@@ -60,11 +60,13 @@ def test_invalid_spec_raises_framework_error(tmp_path: Path) -> None:
     assert info.value.errors[0].startswith(f"{bad}:2:11: robot.joints:")
 
 
-def test_unwritable_output_fails(spec_2p4r: Path, tmp_path: Path) -> None:
+def test_unwritable_output_is_invalid_before_the_work(spec_2p4r: Path, tmp_path: Path) -> None:
     blocker = tmp_path / "file"
     blocker.write_text("")
-    assert _run(["classify", str(spec_2p4r), "--brief", "--json",
-                 str(blocker / "sub" / "rows.json")]) == 1
+    bad = str(blocker / "sub" / "rows.json")
+    with pytest.raises(OutputError, match=f"--latex {bad}: cannot write"):
+        _run(["classify", str(spec_2p4r), "--brief", "--json", str(tmp_path / "ok.json"), "--latex", bad])
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]  # no other output
 
 
 @pytest.mark.skipif(shutil.which("hybrid") is None, reason="hybrid CLI not installed")

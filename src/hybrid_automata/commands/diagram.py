@@ -1,15 +1,17 @@
-"""``hybrid diagram SPEC -o OUT``: draw a spec's automaton as DOT, SVG, PNG or PDF.
+"""``hybrid diagram SPEC [-o OUT]``: draw a spec's automaton as DOT, SVG, PNG or PDF.
 
 The format follows ``--format`` or the extension of ``OUT`` (``.dot``/``.gv``, ``.svg``,
 ``.png``, ``.pdf``); ``-o -`` writes to standard output (DOT unless ``--format`` says
-otherwise). ``--detail`` chooses what is drawn: ``labels`` (edge labels only, as in the
+otherwise). Without ``-o`` the diagram goes to ``<spec stem>.svg`` (``.<format>`` with
+``--format``) in the current directory, and the path written is printed.
+``--detail`` chooses what is drawn: ``labels`` (edge labels only, as in the
 paper's figures), ``guards`` (plus guards) or ``full`` (plus resets, flows, algebraic
 variables and invariants). Rendering uses Graphviz ``dot``; without it, PNG/SVG/PDF are
 drawn with matplotlib and a one-line notice goes to stderr.
 
-Exit codes: 0 written; 1 Graphviz failed or the output could not be written (the message
-carries dot's own error output); invalid input raises a ``HybridAutomatonError`` (the CLI
-exits 2).
+Exit codes: 0 written; 1 Graphviz failed (the message carries dot's own error output);
+invalid input or an unwritable output path (checked before the spec is loaded) raises a
+``HybridAutomatonError`` (the CLI exits 2).
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from ..io import check_outputs
 from ..render import DETAILS, FORMATS, GraphvizError, format_for_path, render, write_diagram
 
 __all__ = ["NAME", "register", "run"]
@@ -25,6 +28,7 @@ __all__ = ["NAME", "register", "run"]
 NAME = "diagram"
 
 EPILOG = """examples:
+  hybrid diagram specs/bouncing_ball.yaml            # writes bouncing_ball.svg
   hybrid diagram specs/bouncing_ball.yaml -o ball.svg
   hybrid diagram specs/thermostat.yaml -o thermostat.png --detail full
   hybrid diagram specs/water_tanks.yaml -o - --detail guards | dot -Tpdf > tanks.pdf
@@ -50,7 +54,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("spec", type=Path, help="spec file (YAML)")
     parser.add_argument(
-        "-o", "--output", required=True, metavar="OUT", help="output file; '-' writes to standard output"
+        "-o", "--output", metavar="OUT",
+        help="output file; '-' writes to standard output (default: <spec stem>.svg, or .<format>)",
     )
     parser.add_argument(
         "--format", choices=FORMATS, default=None, help="output format (default: from the extension of OUT)"
@@ -78,10 +83,12 @@ def run(args: argparse.Namespace) -> int:
     """Load the spec, render the diagram and write it; return the exit code."""
     from ..spec import load_spec
 
-    fmt = format_for_path(args.output, args.format)
+    output = args.output or f"{Path(args.spec).stem}.{args.format or 'svg'}"
+    fmt = format_for_path(output, args.format)
+    check_outputs([("-o", output)])
     spec = load_spec(args.spec, overrides=dict(args.overrides))
     try:
-        if args.output == "-":
+        if output == "-":
             data = render(spec.automaton, fmt, args.detail)
             if fmt == "dot":
                 sys.stdout.write(data.decode("utf-8"))
@@ -90,11 +97,10 @@ def run(args: argparse.Namespace) -> int:
                 sys.stdout.buffer.write(data)
                 sys.stdout.buffer.flush()
         else:
-            write_diagram(spec.automaton, args.output, fmt, args.detail)
+            write_diagram(spec.automaton, output, fmt, args.detail)
+            if args.output is None:
+                print(f"wrote {output}")
     except GraphvizError as exc:
         print(f"hybrid diagram: error: {exc}", file=sys.stderr)
-        return 1
-    except OSError as exc:
-        print(f"hybrid diagram: error: cannot write {args.output}: {exc.strerror or exc}", file=sys.stderr)
         return 1
     return 0

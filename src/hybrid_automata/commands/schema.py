@@ -17,16 +17,18 @@ def register(subparsers: Any) -> None:
         epilog="example:\n  hybrid schema > spec.schema.json",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("-o", "--output", metavar="PATH", help="write to PATH (atomically) instead of stdout")
+    parser.add_argument("-o", "--output", metavar="PATH",
+                        help="write to PATH (atomically; '-': stdout) instead of stdout")
     parser.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..io import atomic_write_text
+    from ..io import atomic_write_text, check_outputs
     from ..spec import schema_text
 
+    check_outputs([("-o", args.output)])
     text = schema_text()
-    if args.output:
+    if args.output and args.output != "-":
         atomic_write_text(args.output, text)
     else:
         sys.stdout.write(text)

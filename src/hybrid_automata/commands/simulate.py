@@ -4,7 +4,9 @@ Exit codes: 0 when the run ends normally, that is with ``t_end``, ``zeno`` or ``
 (a Zeno model such as the bouncing ball legitimately ends with ``zeno``); 1 when it fails
 (``blocked``, ``solver_failure``, ``non_finite``); 2 for invalid input (spec, options, output
 paths). Output files are written atomically and also after a failed run (they describe it).
-A one-paragraph summary goes to stdout, or to stderr when ``--json -`` writes JSON to stdout.
+Every output path is checked before the run; either all output files are written or none.
+A one-paragraph summary goes to stdout, or to stderr when ``--json -`` or ``--csv -`` writes
+to stdout.
 A progress bar (tqdm) is shown on stderr only when stderr is a terminal.
 """
 
@@ -17,6 +19,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from ..errors import InvalidOptionError, SpecError, known_list
+from ..io import StagedOutputs, check_outputs
 from ..model import HybridAutomaton
 from ..simulate import SOLVE_IVP_METHODS
 from ..trajectory import Trajectory
@@ -71,7 +74,7 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--t-end", type=float, metavar="T", help="end time (replaces simulation.t_end)")
     parser.add_argument("--method", choices=(*SOLVE_IVP_METHODS, "Euler"), help="integration method")
     parser.add_argument("--json", metavar="PATH|-", help="write the run as JSON (- for stdout)")
-    parser.add_argument("--csv", metavar="PATH", help="write the integrator points as CSV")
+    parser.add_argument("--csv", metavar="PATH|-", help="write the integrator points as CSV (- for stdout)")
     parser.add_argument("--plot", metavar="PATH", help="draw the run (png, svg, pdf, ...)")
     parser.add_argument(
         "--plot-vars",
@@ -119,12 +122,9 @@ def _check_outputs(args: argparse.Namespace, filename: str) -> None:
                 f"hybrid simulate: --plot {args.plot}: unknown format {fmt!r}; "
                 f"supported: {', '.join(supported_formats())}"
             )
-    for opt in ("json", "csv", "plot"):
-        value = getattr(args, opt)
-        if value and value != "-" and Path(value).is_dir():
-            problems.append(f"hybrid simulate: --{opt} {value}: is a directory")
     if problems:
         raise SpecError(problems)
+    check_outputs([(f"--{opt}", getattr(args, opt, None)) for opt in ("json", "csv", "plot")])
 
 
 def run(args: argparse.Namespace) -> int:
@@ -153,20 +153,19 @@ def run(args: argparse.Namespace) -> int:
         traj = simulate(spec.automaton, options, progress=progress)
     finally:
         close()
-    out: TextIO = sys.stderr if args.json == "-" else sys.stdout
-    try:
-        if args.json == "-":
-            sys.stdout.write(traj.to_json() + "\n")
-        elif args.json:
-            traj.write_json(args.json)
-        if args.csv:
-            traj.write_csv(args.csv)
+    out: TextIO = sys.stderr if "-" in (args.json, args.csv) else sys.stdout
+    with StagedOutputs() as staged:  # every file or none
+        if args.json and args.json != "-":
+            staged.write_text(args.json, traj.to_json() + "\n")
+        if args.csv and args.csv != "-":
+            staged.write_text(args.csv, traj.to_csv())
         if args.plot:
             from ..plot import plot_trajectory
 
-            plot_trajectory(traj, args.plot, variables=plot_vars)
-    except OSError as exc:
-        print(f"hybrid simulate: error: cannot write output: {exc}", file=sys.stderr)
-        return 2
+            plot_trajectory(traj, staged.path(args.plot), variables=plot_vars)
+    if args.json == "-":
+        sys.stdout.write(traj.to_json() + "\n")
+    if args.csv == "-":
+        sys.stdout.write(traj.to_csv())
     print(summary(traj), file=out)
     return 1 if traj.termination.cause in FAILED_CAUSES else 0

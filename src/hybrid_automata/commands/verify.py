@@ -16,6 +16,7 @@ from collections.abc import Callable
 from typing import Any
 
 from ..errors import InvalidOptionError, SpecError
+from ..io import check_outputs
 from ..spec.overrides import parse_assignment
 from ..verify import load_plan, report_text, run_campaign, write_report
 
@@ -64,6 +65,7 @@ def _progress(total: int) -> tuple[Callable[[int], None] | None, Callable[[], No
 
 
 def run(args: argparse.Namespace) -> int:
+    check_outputs([("--json", args.json)])  # before the campaign, not after it
     for name in ("examples", "jobs", "batch_size"):
         value = getattr(args, name)
         if value is not None and value < 1:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import os
+import unicodedata
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -29,10 +30,19 @@ from ..errors import (
     SpecError,
     known_list,
 )
-from ..expressions import RESERVED, Condition, Expression, parse_condition, parse_expression
+from ..expressions import (
+    RESERVED,
+    Condition,
+    Expression,
+    check_with_constants,
+    condition_atoms,
+    parse_condition,
+    parse_expression,
+)
 from ..model import Edge, FloatArray, HybridAutomaton, ImplicitAlgebraic, Input, Location, Signal
 from ..plugins import PluginContext, SpecPlugin, load_plugin
 from ..simulate import SimulationOptions
+from .limits import MAX_SPEC_CHARS
 from .overrides import apply_overrides
 from .schema import SimulationSpec, SpecDocument, allowed_keys
 from .yaml_source import Path, SourceMap, format_path, load_yaml
@@ -152,6 +162,11 @@ def _name_problem(name: str) -> str | None:
         return (
             f"{name!r} is not a valid name (letters, digits and '_', not starting with a digit or '_')"
         )
+    normal = unicodedata.normalize("NFKC", name)
+    if normal != name:
+        # Python reads identifiers in NFKC form: 'ｘ' in an expression *is* 'x'.
+        return (f"{name!r} is not in Unicode normal form: expressions read it as {normal!r} "
+                f"(NFKC); write {normal!r}")
     if name in RESERVED:
         return f"{name!r} is reserved (reserved names: {known_list(RESERVED)})"
     return None
@@ -163,16 +178,24 @@ class _Builder:
         self.err = errors
         self.broken = broken
 
+    def _constants(self) -> dict[str, float]:
+        return {k: v for k, v in self.doc.parameters.items() if math.isfinite(v)}
+
     def expression(self, text: str | float, known: set[str], path: Path) -> Expression | None:
         try:
-            return parse_expression(text, sorted(known), "")
+            expr = parse_expression(text, sorted(known), "")
+            check_with_constants(expr, self._constants())
+            return expr
         except ExpressionError as exc:
             self.err.add(path, str(exc))
             return None
 
     def condition(self, text: str | bool, known: set[str], path: Path) -> Condition | None:
         try:
-            return parse_condition(text, sorted(known), "")
+            cond = parse_condition(text, sorted(known), "")
+            for atom in condition_atoms(cond):
+                check_with_constants(Expression(atom.text, atom.s.sym), self._constants())
+            return cond
         except ExpressionError as exc:
             self.err.add(path, str(exc))
             return None
@@ -182,7 +205,14 @@ class _Builder:
         for i, name in enumerate(names):
             p: Path = (*path, i) if by_index else (*path, name)
             problem = _name_problem(name)
-            if problem is not None:
+            normal = unicodedata.normalize("NFKC", name)
+            twin = next((n for n in [*seen, *owner]
+                         if n != name and unicodedata.normalize("NFKC", n) == normal), None)
+            if twin is not None:
+                what = kind if twin in seen else owner[twin]
+                self.err.add(p, f"{kind} {name!r} looks like the {what} {twin!r}: expressions read both "
+                                f"as {normal!r} (Unicode NFKC); rename one", key=not by_index)
+            elif problem is not None:
                 self.err.add(p, f"{kind} {problem}", key=not by_index)
             elif name in seen:
                 self.err.add(p, f"duplicate {kind} {name!r}", key=not by_index)
@@ -508,11 +538,13 @@ def load_spec(
     filename = os.fspath(path)
     try:
         with open(filename, encoding="utf-8") as fh:
-            text = fh.read()
+            text = fh.read(MAX_SPEC_CHARS + 1)
     except OSError as exc:
         raise SpecError([f"{filename}: cannot read spec: {exc.strerror or exc}"]) from None
     except UnicodeDecodeError as exc:
         raise SpecError([f"{filename}: cannot read spec: not UTF-8 text ({exc.reason})"]) from None
+    if len(text) > MAX_SPEC_CHARS:
+        raise SpecError([f"{filename}:1:1: spec file too large (more than {MAX_SPEC_CHARS} characters)"])
     raw, source = load_yaml(text, filename)
     if not isinstance(raw, dict):
         raise SpecError([f"{filename}:1:1: (top level): expected a mapping of spec sections, got "

@@ -13,6 +13,9 @@ Two YAML 1.1 surprises of PyYAML's resolver are switched off, following YAML 1.2
 * ``1e-10`` is a float (PyYAML 1.1 needs ``1.0e-10``).
 
 Duplicate keys in one mapping are an error (plain YAML keeps the last one silently).
+Collections nested deeper than :data:`~.limits.MAX_YAML_DEPTH`, documents larger than
+:data:`~.limits.MAX_YAML_NODES` nodes once aliases are expanded (alias bombs) and recursive
+aliases are rejected while composing, with the position of the offending node.
 Malformed YAML raises :class:`~hybrid_automata.errors.SpecError` with
 ``file:line:column: malformed YAML: ...``.
 """
@@ -27,6 +30,7 @@ from typing import Any
 import yaml
 
 from ..errors import SpecError
+from .limits import MAX_YAML_DEPTH, MAX_YAML_NODES
 
 __all__ = ["Path", "SourceMap", "YamlLoader", "format_path", "load_yaml", "parse_scalar"]
 
@@ -34,7 +38,60 @@ Path = tuple[str | int, ...]
 
 
 class YamlLoader(yaml.SafeLoader):
-    """A safe loader with YAML 1.2 booleans and floats (see the module docstring)."""
+    """A safe loader with YAML 1.2 booleans and floats and the limits of :mod:`.limits`
+    (see the module docstring)."""
+
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self._depth = 0
+        self._nodes = 0
+        self._sizes: dict[int, int] = {}
+
+    def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node | None:
+        """Compose one node, counting nodes (aliases by the size they repeat) and depth."""
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            node = self.anchors.get(event.anchor)
+            if node is not None:
+                if node.end_mark is None:  # the anchored collection is still being composed
+                    raise yaml.composer.ComposerError(
+                        None, None, f"recursive alias *{event.anchor} (it repeats a node inside itself)",
+                        event.start_mark)
+                self._count(self._size(node), event.start_mark)
+            return super().compose_node(parent, index)
+        event = self.peek_event()
+        self._count(1, event.start_mark)
+        if isinstance(event, yaml.CollectionStartEvent):
+            self._depth += 1
+            if self._depth > MAX_YAML_DEPTH:
+                raise yaml.composer.ComposerError(
+                    None, None, f"collections nested deeper than {MAX_YAML_DEPTH} levels", event.start_mark)  # type: ignore[arg-type]
+            try:
+                return super().compose_node(parent, index)
+            finally:
+                self._depth -= 1
+        return super().compose_node(parent, index)
+
+    def _count(self, n: int, mark: yaml.Mark) -> None:
+        self._nodes += n
+        if self._nodes > MAX_YAML_NODES:
+            raise yaml.composer.ComposerError(
+                None, None,
+                f"document larger than {MAX_YAML_NODES} nodes once aliases are expanded (alias bomb?)", mark)
+
+    def _size(self, node: yaml.Node) -> int:
+        """Number of nodes ``node`` stands for, aliases inside it expanded (memoised)."""
+        known = self._sizes.get(id(node))
+        if known is not None:
+            return known
+        if isinstance(node, yaml.MappingNode):
+            size = 1 + sum(self._size(k) + self._size(v) for k, v in node.value)
+        elif isinstance(node, yaml.SequenceNode):
+            size = 1 + sum(self._size(item) for item in node.value)
+        else:
+            size = 1
+        self._sizes[id(node)] = size
+        return size
 
 
 YamlLoader.yaml_implicit_resolvers = {
@@ -144,7 +201,14 @@ class _Builder:
         return self.loader.construct_object(node, deep=True)
 
 
-def _malformed(filename: str, exc: yaml.YAMLError) -> SpecError:
+def _malformed(filename: str, exc: yaml.YAMLError, text: str = "") -> SpecError:
+    if isinstance(exc, yaml.reader.ReaderError):
+        pos = max(0, min(int(exc.position), len(text)))
+        line = text.count("\n", 0, pos) + 1
+        col = pos - (text.rfind("\n", 0, pos) + 1) + 1
+        char = exc.character if isinstance(exc.character, int) else ord(str(exc.character)[:1] or "?")
+        return SpecError([f"{filename}:{line}:{col}: malformed YAML: unacceptable character "
+                          f"U+{char:04X} ({exc.reason})"])
     if isinstance(exc, yaml.MarkedYAMLError):
         mark = exc.problem_mark or exc.context_mark
         problem = exc.problem or exc.context or "invalid YAML"
@@ -159,7 +223,10 @@ def _malformed(filename: str, exc: yaml.YAMLError) -> SpecError:
 def load_yaml(text: str, filename: str = "<string>") -> tuple[Any, SourceMap]:
     """Parse one YAML document: ``(plain data, source map)``; raise ``SpecError``."""
     smap = SourceMap(filename)
-    loader = YamlLoader(text)
+    try:
+        loader = YamlLoader(text)
+    except yaml.YAMLError as exc:  # the reader rejects control characters at once
+        raise _malformed(filename, exc, text) from None
     try:
         node = loader.get_single_node()
         if node is None:
@@ -167,7 +234,7 @@ def load_yaml(text: str, filename: str = "<string>") -> tuple[Any, SourceMap]:
         builder = _Builder(loader, smap)
         data = builder.build(node, ())
     except yaml.YAMLError as exc:
-        raise _malformed(filename, exc) from None
+        raise _malformed(filename, exc, text) from None
     finally:
         loader.dispose()
     if builder.errors:

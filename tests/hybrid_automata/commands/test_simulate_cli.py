@@ -11,7 +11,7 @@ import pytest
 from cli_helpers import SHIPPED, SPECS, hybrid
 
 from hybrid_automata.commands import simulate as simulate_cmd
-from hybrid_automata.errors import SpecError
+from hybrid_automata.errors import OutputError
 
 EXPECTED = {
     "bouncing_ball": ("zeno", 9 * math.sqrt(2 / 9.81), "bounce"),
@@ -122,12 +122,12 @@ def test_failing_writer_leaves_no_partial_file(tmp_path: Path, monkeypatch: pyte
     with pytest.raises(RuntimeError, match="disk on fire"):
         simulate_cmd.run(_args(SPECS / "bouncing_ball.yaml", plot=str(target), json=str(tmp_path / "r.json")))
     assert not target.exists()
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.json"]  # no temporary file left
-    json.loads((tmp_path / "r.json").read_text())  # written completely before the failure
+    # One failed output leaves no other output of the command, and no temporary file.
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 
 def test_output_to_a_directory_is_invalid(tmp_path: Path) -> None:
-    with pytest.raises(SpecError, match="is a directory"):
+    with pytest.raises(OutputError, match="is a directory"):
         simulate_cmd.run(_args(SPECS / "bouncing_ball.yaml", csv=str(tmp_path)))
 
 
