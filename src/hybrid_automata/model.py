@@ -296,6 +296,18 @@ class HybridAutomaton:
         fields.update(changes)
         return HybridAutomaton(**fields)
 
+    # -- display (see hybrid_automata.display) ---------------------------------------------
+    def __repr__(self) -> str:
+        from .display import automaton_repr
+
+        return automaton_repr(self)
+
+    def _repr_svg_(self) -> str:
+        """The diagram in a notebook (Graphviz, else matplotlib)."""
+        from .display import automaton_svg
+
+        return automaton_svg(self)
+
 
 # -- validation --------------------------------------------------------------------------
 

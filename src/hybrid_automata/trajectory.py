@@ -63,6 +63,11 @@ class Jump:
     state_before: dict[str, float]
     state_after: dict[str, float]
 
+    def __repr__(self) -> str:
+        from .display import jump_repr
+
+        return jump_repr(self)
+
     def to_dict(self) -> dict[str, Any]:
         return {
             "t": self.t,
@@ -92,6 +97,11 @@ class Segment:
     ys: FloatArray
     dense: Callable[[float], FloatArray] | None = field(default=None, repr=False)
 
+    def __repr__(self) -> str:
+        from .display import segment_repr
+
+        return segment_repr(self)
+
     def state_at(self, t: float) -> FloatArray:
         if t <= self.t_start or len(self.ts) == 1:
             return np.array(self.ys[0], dtype=float)
@@ -113,6 +123,18 @@ class Trajectory:
     termination: Termination
     options: dict[str, Any] = field(default_factory=dict)
     stats: dict[str, Any] = field(default_factory=dict)
+
+    # -- display (see hybrid_automata.display) ---------------------------------------------
+    def __repr__(self) -> str:
+        from .display import trajectory_repr
+
+        return trajectory_repr(self)
+
+    def _repr_html_(self) -> str:
+        """Termination, the first jumps and a small plot in a notebook."""
+        from .display import trajectory_html
+
+        return trajectory_html(self)
 
     # -- queries --------------------------------------------------------------------------
     @property

@@ -91,7 +91,9 @@ def test_deep_yaml_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str], t
     assert code == 2 and "malformed YAML" in err and len(err.splitlines()) == 1
 
 
-def test_look_alike_names_are_rejected_naming_both(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_look_alike_names_are_rejected_naming_both(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     text = BALL.replace("variables: [x, v]", "variables: [x, v, ｘ]").replace("{x: v, v: FLOW}",
                                                                           "{x: v, v: -g, ｘ: 1}")
     text = text.replace("state: {x: 1.0, v: 0.0}", "state: {x: 1.0, v: 0.0, ｘ: 0.0}")

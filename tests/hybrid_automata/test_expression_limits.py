@@ -26,7 +26,7 @@ DEEP = [
 @pytest.mark.parametrize("text", DEEP, ids=["unary", "power", "calls", "parens", "sum4999"])
 def test_deep_expressions_are_rejected(text: str) -> None:
     assert len(text) <= MAX_EXPRESSION_LENGTH
-    with pytest.raises(ExpressionError, match="nested too deeply|too many nested parentheses"):
+    with pytest.raises(ExpressionError, match=r"nested too deeply|too many nested parentheses"):
         parse_expression(text, ["x"])
 
 

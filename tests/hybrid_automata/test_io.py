@@ -95,7 +95,7 @@ def test_check_output_dir(tmp_path: Path) -> None:
     check_output_dir("--out", tmp_path / "new")
     assert not (tmp_path / "new").exists()
     (tmp_path / "f").write_text("")
-    with pytest.raises(OutputError, match="--out .*f: exists and is not a directory"):
+    with pytest.raises(OutputError, match=r"--out .*f: exists and is not a directory"):
         check_output_dir("--out", tmp_path / "f")
     with pytest.raises(OutputError, match="--out /proc/nope/x: cannot write"):
         check_output_dir("--out", "/proc/nope/x")
