@@ -53,7 +53,32 @@ _EXPORTS: dict[str, str] = {
     "SpecError": "errors",
 }
 
-__all__ = ["__version__", *sorted(_EXPORTS)]
+__all__ = [
+    "Edge",
+    "HybridAutomaton",
+    "HybridAutomatonError",
+    "Input",
+    "Jump",
+    "LoadedSpec",
+    "Location",
+    "Segment",
+    "Signal",
+    "SimulationOptions",
+    "SpecError",
+    "Termination",
+    "Trajectory",
+    "__version__",
+    "edge_from_text",
+    "load_spec",
+    "location_from_text",
+    "parse_condition",
+    "parse_expression",
+    "plot_trajectory",
+    "render",
+    "simulate",
+    "trajectory_figure",
+    "write_diagram",
+]
 
 if TYPE_CHECKING:  # pragma: no cover
     from .errors import HybridAutomatonError, SpecError

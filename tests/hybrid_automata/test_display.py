@@ -63,7 +63,9 @@ def test_svg_of_an_automaton_parses_and_names_its_locations(
     assert ET.fromstring(fallback).tag.endswith("svg") and fallback != svg
 
 
-def test_html_of_a_trajectory(ball: tuple[hybrid_automata.HybridAutomaton, hybrid_automata.Trajectory]) -> None:
+def test_html_of_a_trajectory(
+    ball: tuple[hybrid_automata.HybridAutomaton, hybrid_automata.Trajectory],
+) -> None:
     _, traj = ball
     page = traj._repr_html_()
     assert "ended by <code>zeno</code>" in page
