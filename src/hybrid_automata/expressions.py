@@ -279,12 +279,12 @@ class _Translator:
                 hint = _OPERATOR_HINTS.get(type(node.op), f"the operator {type(node.op).__name__}")
                 raise self.forbidden(node, hint)
             left, right = self.number(node.left), self.number(node.right)
-            if isinstance(node.op, ast.Pow) and left.is_Number and right.is_Number and left != 0:
+            if isinstance(node.op, ast.Pow) and left.is_Number and right.is_Number and float(left) != 0:
                 # sympy evaluates numeric powers exactly: 10**10**10 would never finish.
                 digits = abs(float(right)) * abs(math.log10(abs(float(left))))
                 if not digits <= 308:
                     raise self.forbidden(node, "a power outside the floating-point range")
-            return sympy.sympify(op(left, right))
+            return self._build(node, op, left, right)
         if isinstance(node, ast.UnaryOp):
             if isinstance(node.op, ast.USub):
                 return -self.number(node.operand)
@@ -355,7 +355,18 @@ class _Translator:
                 f"argument(s), got {len(node.args)}"
             )
         args = [self.number(a) for a in node.args]
-        return sympy.sympify(fn(*args))
+        return self._build(node, fn, *args)
+
+    def _build(self, node: ast.AST, fn: Callable[..., Any], *args: Any) -> sympy.Expr:
+        """``fn(*args)`` as a sympy tree; sympy's own refusals become an ``ExpressionError``
+        (e.g. ``max(log(-1), x)``: a complex number is not comparable)."""
+        try:
+            return sympy.sympify(fn(*args))
+        except (ValueError, TypeError, ArithmeticError) as exc:
+            raise ExpressionError(
+                f"{self._prefix()}expression {_short(self.text)!r}: cannot evaluate "
+                f"{_short(self._segment(node), 60)!r} ({exc})"
+            ) from None
 
     @staticmethod
     def _describe(node: ast.AST) -> str:
