@@ -68,7 +68,9 @@ def conditions(names: list[str]) -> st.SearchStrategy[str | bool]:
     combined = st.recursive(
         compare,
         lambda inner: st.one_of(
-            st.tuples(inner, st.sampled_from(["and", "or"]), inner).map(lambda p: f"({p[0]}) {p[1]} ({p[2]})"),
+            st.tuples(inner, st.sampled_from(["and", "or"]), inner).map(
+                lambda p: f"({p[0]}) {p[1]} ({p[2]})"
+            ),
             inner.map(lambda c: f"not ({c})"),
         ),
         max_leaves=3,
@@ -173,7 +175,8 @@ def broken_spec_text(draw: st.DrawFn) -> str:
     corruption = draw(st.sampled_from(["insert", "truncate", "nest", "alias", "control"]))
     at = draw(st.integers(0, max(len(text) - 1, 0)))
     if corruption == "insert":
-        return text[:at] + draw(st.text(alphabet=":-[]{}&*!|>'\"#%@`\t\n ,?", min_size=1, max_size=5)) + text[at:]
+        junk = draw(st.text(alphabet=":-[]{}&*!|>'\"#%@`\t\n ,?", min_size=1, max_size=5))
+        return text[:at] + junk + text[at:]
     if corruption == "truncate":
         return text[:at]
     if corruption == "nest":
