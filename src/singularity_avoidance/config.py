@@ -46,7 +46,7 @@ class RecoverySpec(BaseModel):
 
     There every arm joint is primary and the base carries the end-effector, so the arm is free
     to change posture. Read literally, eq. 9 leaves it where it is, and the automaton can never
-    return to q0 (DESIGN.md §1, known obstacles). ``mode``:
+    return to q0 (docs/reconstruction.md, open point 6). ``mode``:
 
     * ``hold``: the newly primary joints follow the ordinary eq. 9 maneuvers (the literal
       reading; joints already primary keep their maneuver);
