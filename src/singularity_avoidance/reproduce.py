@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -117,11 +118,17 @@ def run(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+def plain_text(doc: str) -> str:
+    """``doc`` without reStructuredText markup (``code``, :role:`target`), for ``--help``."""
+    text = re.sub(r":\w+:`~?([^`]+)`", r"\1", doc)
+    return text.replace("``", "")
+
+
 def register(subparsers: Any) -> None:
     p = subparsers.add_parser(
         "reproduce",
         help="reproduce the paper's case study (Figs. 4-10) from the shipped specs",
-        description=__doc__,
+        description=plain_text(__doc__ or ""),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--out", default="results", help="output directory (default: results)")

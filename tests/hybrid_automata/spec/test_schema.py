@@ -34,13 +34,13 @@ def test_schema_is_valid_json_schema_with_every_key() -> None:
 
 @pytest.mark.parametrize("name", SHIPPED)
 def test_shipped_specs_validate_against_the_json_schema(name: str) -> None:
-    jsonschema = pytest.importorskip("jsonschema")
+    import jsonschema  # in the [test] extra: these tests must run, not skip
     data, _ = load_yaml((ROOT / "specs" / f"{name}.yaml").read_text(), name)
     jsonschema.validate(data, json.loads(SCHEMA_FILE.read_text()))
 
 
 def test_json_schema_rejects_unknown_top_level_keys_without_plugin() -> None:
-    jsonschema = pytest.importorskip("jsonschema")
+    import jsonschema  # in the [test] extra: these tests must run, not skip
     schema = spec_json_schema()
     doc = {"name": "x", "variables": [], "locations": {}, "initial": {"location": "a"}}
     jsonschema.validate(doc, schema)
