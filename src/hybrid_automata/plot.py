@@ -11,20 +11,24 @@ figures (verification reports, plug-in figures) can reuse them:
 * :func:`plot_hybrid_time_domain`: the hybrid time domain, segment j drawn at height j.
 
 :func:`trajectory_figure` combines them; :func:`plot_trajectory` also saves the figure
-atomically (:func:`save_figure`).
+atomically (:func:`save_figure`). :func:`phase_figure` draws a phase plane (one quantity
+against another). Signals (``HybridAutomaton.signals``: plug-in quantities such as a
+performance index) are plotted like variables once :func:`with_signals` has sampled them.
 """
 
 from __future__ import annotations
 
+import math
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .io import atomic_path
-from .trajectory import Trajectory
+from .trajectory import Jump, Segment, Trajectory
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -33,6 +37,7 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = [
     "location_colors",
     "new_figure",
+    "phase_figure",
     "plot_hybrid_time_domain",
     "plot_jumps",
     "plot_locations",
@@ -41,7 +46,11 @@ __all__ = [
     "save_figure",
     "supported_formats",
     "trajectory_figure",
+    "with_signals",
 ]
+
+#: A signal's function ``fn(t, y, location) -> float`` (see ``hybrid_automata.model.Signal``).
+SignalFunction = Callable[[float, Any, str], float]
 
 _MAX_PANELS = 6
 
@@ -235,6 +244,75 @@ def save_figure(fig: Figure, path: str | os.PathLike[str], *, dpi: int = 150) ->
     return target
 
 
+def _value(fn: SignalFunction, t: float, y: Any, location: str) -> float:
+    try:
+        value = float(fn(t, y, location))
+    except (ArithmeticError, ValueError, TypeError):
+        return math.nan
+    return value if math.isfinite(value) else math.nan
+
+
+def with_signals(traj: Trajectory, signals: Mapping[str, SignalFunction], *,
+                 per_segment: int = 300) -> Trajectory:
+    """A copy of ``traj`` whose variables are followed by the named ``signals``.
+
+    Each segment is sampled at its integrator points plus ``per_segment`` uniform points
+    (between them the copy interpolates linearly); jumps get the signals before and after.
+    A signal that cannot be evaluated at a point is NaN there (a gap in the plot).
+    """
+    names = [n for n in signals if n not in traj.variables]
+    if not names:
+        return traj
+    segments: list[Segment] = []
+    for seg in traj.segments:
+        grid = (np.union1d(seg.ts, np.linspace(seg.t_start, seg.t_end, per_segment))
+                if seg.t_end > seg.t_start else seg.ts[:1])
+        states = np.array([seg.state_at(float(t)) for t in grid]).reshape(len(grid), -1)
+        extra = np.array([[_value(signals[n], float(t), y, seg.location) for n in names]
+                          for t, y in zip(grid, states, strict=True)])
+        segments.append(replace(seg, ts=np.asarray(grid, dtype=float), ys=np.hstack([states, extra]),
+                                dense=None))
+    jumps: list[Jump] = []
+    for jp in traj.jumps:
+        before = np.array([jp.state_before[v] for v in traj.variables])
+        after = np.array([jp.state_after[v] for v in traj.variables])
+        extra_before = {n: _value(signals[n], jp.t, before, jp.source) for n in names}
+        extra_after = {n: _value(signals[n], jp.t, after, jp.target) for n in names}
+        jumps.append(replace(jp, state_before={**jp.state_before, **extra_before},
+                             state_after={**jp.state_after, **extra_after}))
+    return replace(traj, variables=(*traj.variables, *names), segments=segments, jumps=jumps)
+
+
+def phase_figure(traj: Trajectory, x: str, y: str, *, title: str | None = None) -> Figure:
+    """The phase plane ``y`` against ``x`` (variables of ``traj``): one line per flow segment,
+    coloured by location, the start marked, each jump a dotted line from before to after."""
+    ix, iy = _variable_indices(traj, [x, y])
+    fig = new_figure(6.5, 5.5)
+    ax = fig.subplots()
+    colors = location_colors(list(dict.fromkeys(traj.locations_visited)))
+    labelled: set[str] = set()
+    for seg in traj.segments:
+        if seg.t_end > seg.t_start:
+            grid = np.union1d(seg.ts, np.linspace(seg.t_start, seg.t_end, 300))
+            pts = np.array([seg.state_at(float(t)) for t in grid])
+        else:
+            pts = seg.ys[:1]
+        label = None if seg.location in labelled else seg.location
+        labelled.add(seg.location)
+        ax.plot(pts[:, ix], pts[:, iy], color=colors[seg.location], lw=1.4, label=label)
+    for jp in traj.jumps:
+        ax.plot([jp.state_before[x], jp.state_after[x]], [jp.state_before[y], jp.state_after[y]],
+                color="0.4", ls=":", lw=0.9)
+    first = traj.segments[0].ys[0]
+    ax.plot([first[ix]], [first[iy]], "o", color="black", ms=5, label="start")
+    ax.set_xlabel(x)
+    ax.set_ylabel(y)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize="small")
+    ax.set_title(title if title is not None else f"{traj.automaton}: {y} against {x}", fontsize="medium")
+    return fig
+
+
 def plot_trajectory(
     traj: Trajectory,
     path: str | os.PathLike[str],
@@ -242,7 +320,15 @@ def plot_trajectory(
     variables: Sequence[str] | None = None,
     title: str | None = None,
     dpi: int = 150,
+    signals: Mapping[str, SignalFunction] | None = None,
+    phase: tuple[str, str] | None = None,
 ) -> Path:
-    """Draw :func:`trajectory_figure` and save it atomically to ``path``."""
-    fig = trajectory_figure(traj, variables=variables, title=title)
+    """Draw :func:`trajectory_figure` (or, with ``phase=(x, y)``, :func:`phase_figure`) and save
+    it atomically to ``path``; ``signals`` (name -> function) may be plotted like variables."""
+    if signals:
+        traj = with_signals(traj, signals)
+    if phase is not None:
+        fig = phase_figure(traj, phase[0], phase[1], title=title)
+    else:
+        fig = trajectory_figure(traj, variables=variables, title=title)
     return save_figure(fig, path, dpi=dpi)

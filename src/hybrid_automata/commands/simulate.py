@@ -30,17 +30,43 @@ __all__ = ["FAILED_CAUSES", "register", "run", "summary"]
 FAILED_CAUSES = frozenset({"blocked", "solver_failure", "non_finite"})
 
 
+def _plotted_names(option: str, text: str, automaton: HybridAutomaton) -> list[str]:
+    """The comma-separated variables or signals of ``--plot-vars`` / ``--phase``."""
+    names = [v.strip() for v in text.split(",") if v.strip()]
+    known = [*automaton.variables, *(s.name for s in automaton.signals)]
+    unknown = [v for v in names if v not in known]
+    if unknown:
+        raise InvalidOptionError(
+            f"{option}: unknown variable or signal {unknown[0]!r}; variables: "
+            f"{known_list(automaton.variables)}; signals: {known_list(s.name for s in automaton.signals)}"
+        )
+    return names
+
+
+def _plot_signals(automaton: HybridAutomaton, names: list[str] | None) -> dict[str, Any]:
+    """The signal functions among ``names`` (variables are in the trajectory already)."""
+    wanted = set(names or ())
+    return {s.name: s.fn for s in automaton.signals if s.name in wanted}
+
+
+def _phase(args: argparse.Namespace, automaton: HybridAutomaton) -> tuple[str, str] | None:
+    text = getattr(args, "phase", None)
+    if not text:
+        return None
+    if not args.plot:
+        raise InvalidOptionError("--phase draws into the --plot file; give --plot PATH too")
+    names = _plotted_names("--phase", text, automaton)
+    if len(names) != 2:
+        raise InvalidOptionError(f"--phase takes two names X,Y (horizontal, vertical axis), got {text!r}")
+    return names[0], names[1]
+
+
 def _plot_variables(args: argparse.Namespace, automaton: HybridAutomaton) -> list[str] | None:
-    """``--plot-vars`` if given, else the automaton's ``metadata["plot_variables"]``, else all."""
+    """``--plot-vars`` if given, else the automaton's ``metadata["plot_variables"]``, else all.
+    Signals (``HybridAutomaton.signals``) may be named like variables."""
     requested = getattr(args, "plot_vars", None)
     if requested:
-        names = [v.strip() for v in requested.split(",") if v.strip()]
-        unknown = [v for v in names if v not in automaton.variables]
-        if unknown:
-            raise InvalidOptionError(
-                f"--plot-vars: unknown variable {unknown[0]!r}; variables: {known_list(automaton.variables)}"
-            )
-        return names
+        return _plotted_names("--plot-vars", requested, automaton)
     chosen = automaton.metadata.get("plot_variables")
     return [str(v) for v in chosen] if chosen else None
 
@@ -79,7 +105,13 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--plot-vars",
         metavar="A,B,...",
-        help="variables to draw with --plot (default: the automaton's metadata 'plot_variables', else all)",
+        help="variables or signals to draw with --plot (default: the automaton's metadata "
+        "'plot_variables', else every variable)",
+    )
+    parser.add_argument(
+        "--phase",
+        metavar="X,Y",
+        help="draw the phase plane Y against X (variables or signals) into the --plot file",
     )
     parser.set_defaults(handler=run)
 
@@ -142,6 +174,7 @@ def run(args: argparse.Namespace) -> int:
     _check_outputs(args, args.spec)
     spec = load_spec(args.spec, overrides=overrides, t_end=args.t_end)
     plot_vars = _plot_variables(args, spec.automaton) if args.plot else None
+    phase = _phase(args, spec.automaton)
     options = spec.options
     if args.method:
         try:
@@ -162,7 +195,8 @@ def run(args: argparse.Namespace) -> int:
         if args.plot:
             from ..plot import plot_trajectory
 
-            plot_trajectory(traj, staged.path(args.plot), variables=plot_vars)
+            plot_trajectory(traj, staged.path(args.plot), variables=plot_vars, phase=phase,
+                            signals=_plot_signals(spec.automaton, [*(plot_vars or ()), *(phase or ())]))
     if args.json == "-":
         sys.stdout.write(traj.to_json() + "\n")
     if args.csv == "-":
