@@ -9,12 +9,16 @@ The main API is importable from the package itself (loaded on first use, so that
     trajectory = simulate(spec.automaton, spec.options)
 
 In a notebook an automaton shows its diagram and a trajectory a summary with a plot.
+``simulate`` and ``render`` are also the names of their modules: the package binds the
+modules and makes them callable, so both ``simulate(automaton, options)`` and
+``hybrid_automata.simulate.SimulationOptions`` work.
 The framework knows nothing about any application; plug-ins (entry-point group
 ``hybrid_automata.plugins``) add spec sections, signals and commands.
 """
 
 from __future__ import annotations
 
+import inspect
 import sys
 import types
 from importlib import import_module
@@ -91,15 +95,34 @@ if TYPE_CHECKING:  # pragma: no cover
     from .trajectory import Jump, Segment, Termination, Trajectory
 
 
+#: Submodules named like the function they define: ``hybrid_automata.simulate`` is both.
+_CALLABLE_MODULES = frozenset({"simulate", "render"})
+
+
+class _CallableModule(types.ModuleType):
+    """A submodule named like its main function: calling the module calls the function, so
+    ``from hybrid_automata import simulate; simulate(automaton, options)`` works while
+    ``hybrid_automata.simulate.SimulationOptions`` (and ``import ... as``, ``monkeypatch``) keep
+    seeing the module."""
+
+    def _function(self) -> Any:
+        return getattr(self, self.__name__.rpartition(".")[2])
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        return self._function()(*args, **kwargs)
+
+    @property
+    def __signature__(self) -> inspect.Signature:
+        return inspect.signature(self._function())
+
+
 class _Package(types.ModuleType):
-    """The package module. Importing a submodule sets an attribute of its package; for the
-    submodules named like the functions they export (``simulate``, ``render``) that would hide
-    the function, so the package keeps the function (import those modules by their full name:
-    ``from hybrid_automata.simulate import ...``)."""
+    """The package module: makes the submodules of :data:`_CALLABLE_MODULES` callable when
+    the import system binds them to the package."""
 
     def __setattr__(self, name: str, value: Any) -> None:
-        if name in _EXPORTS and isinstance(value, types.ModuleType):
-            return
+        if name in _CALLABLE_MODULES and type(value) is types.ModuleType:
+            value.__class__ = _CallableModule
         super().__setattr__(name, value)
 
 
@@ -110,7 +133,10 @@ def __getattr__(name: str) -> Any:
     module = _EXPORTS.get(name)
     if module is None:
         raise AttributeError(f"module 'hybrid_automata' has no attribute {name!r}")
-    value = getattr(import_module(f".{module}", __name__), name)
+    loaded = import_module(f".{module}", __name__)
+    if name in _CALLABLE_MODULES:
+        return loaded  # bound (and made callable) by the import itself
+    value = getattr(loaded, name)
     globals()[name] = value  # later look-ups skip __getattr__
     return value
 

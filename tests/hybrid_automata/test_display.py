@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import importlib
+import inspect
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -86,9 +87,17 @@ def test_html_escapes_names() -> None:
     assert "<b>&lt;b&gt;&amp;</b>" in page and "<b><b>" not in page and "<img" not in page
 
 
-def test_functions_win_over_their_modules() -> None:
-    import hybrid_automata.render
-    import hybrid_automata.simulate
+def test_simulate_and_render_are_modules_and_callables() -> None:
+    import hybrid_automata.render as render_module
+    import hybrid_automata.simulate as simulate_module
 
-    assert callable(hybrid_automata.simulate) and hybrid_automata.simulate.__name__ == "simulate"
-    assert hybrid_automata.render.__name__ == "render"
+    assert hybrid_automata.simulate is simulate_module and hybrid_automata.render is render_module
+    assert callable(hybrid_automata.simulate) and render_module.dot_executable is not None
+    automaton = hybrid_automata.HybridAutomaton(
+        name="a", variables=("x",), locations=(hybrid_automata.location_from_text("q", {"x": "1"}),),
+        edges=(), initial_location="q", initial_state={"x": 0.0},
+    )
+    traj = hybrid_automata.simulate(automaton, hybrid_automata.SimulationOptions(t_end=1.0))
+    assert traj.final_state["x"] == pytest.approx(1.0)
+    assert hybrid_automata.render(automaton, "dot").startswith(b"digraph")
+    assert "automaton" in str(inspect.signature(hybrid_automata.simulate))
