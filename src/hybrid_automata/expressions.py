@@ -470,14 +470,17 @@ def _depth(tree: ast.AST) -> int:
     return deepest
 
 
+_FLOAT_MAX = 1.7976931348623157e308
+
+
 def _check_numbers(sym: sympy.Basic, text: str, where: str) -> None:
-    """Every number in ``sym`` must be a finite float (a huge integer is not)."""
-    for number in sym.atoms(sympy.Number):
-        try:
-            ok = math.isfinite(float(number))
-        except (OverflowError, TypeError, ValueError):
-            ok = False
-        if not ok and number not in (sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
+    """Every exact number (integer or fraction) in ``sym`` must be within the float range: a
+    huge integer, written or made by exact arithmetic (``10**300*10**300``), cannot be
+    compiled (Python limits integer-to-text conversion). Floats beyond the range that sympy
+    makes by distributing (``1e308*(x + 10)``) are left to the run, which reports them."""
+    for number in sym.atoms(sympy.Rational):
+        ok = abs(number.p) <= _FLOAT_MAX and number.q <= _FLOAT_MAX
+        if not ok:
             raise ExpressionError(
                 f"{where + ': ' if where else ''}expression {_short(text)!r}: a number outside the "
                 "floating-point range (about ±1.8e308)"
