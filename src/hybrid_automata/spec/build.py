@@ -88,6 +88,7 @@ class _Collector:
     def format(self, path: Path, message: str, *, key: bool = False) -> str:
         for opath, shown in self.overridden.items():
             if path[: len(opath)] == opath:
+                shown = shown if len(shown) <= 80 else shown[:77] + "..."
                 message = f"{message} (value from --set {shown})"
                 break
         return self.source.error(path, message, key=key)
