@@ -46,6 +46,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--examples", type=int, default=1000, help="specs to try (default 1000)")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     parser.add_argument("--broken-only", action="store_true", help="only broken specs")
+    parser.add_argument("--progress", type=int, default=100, metavar="N",
+                        help="report progress on stderr every N specs (default 100)")
     args = parser.parse_args(argv)
     warnings.simplefilter("ignore")
 
@@ -64,12 +66,17 @@ def main(argv: list[str] | None = None) -> int:
         def campaign(text: str) -> None:
             nonlocal count
             count += 1
+            if count % args.progress == 0:
+                print(f"... {count} specs, {len(findings)} finding(s), "
+                      f"{time.perf_counter() - started:.0f} s", file=sys.stderr, flush=True)
             for p in directory.iterdir():
                 p.unlink()
             try:
                 codes[check_cli(text, directory)] += 1
             except Exception as exc:  # a finding: record it and go on
                 key = _place(exc)
+                if key not in findings:
+                    print(f"... new finding: {key}", file=sys.stderr, flush=True)
                 seen, example, message = findings.get(key, (0, text, str(exc)[:500]))
                 findings[key] = (seen + 1, example, message)
 
