@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -23,7 +24,7 @@ from importlib.resources import files
 from pathlib import Path
 from typing import Any
 
-from hybrid_automata.io import atomic_write_text, json_safe
+from hybrid_automata.io import atomic_write_text, check_output_dir, json_safe
 from hybrid_automata.simulate import SimulationOptions, simulate
 from hybrid_automata.spec import load_spec
 
@@ -92,10 +93,7 @@ def _table(rows: Sequence[dict[str, Any]]) -> str:
 
 def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        from hybrid_automata.errors import InvalidOptionError
-
-        raise InvalidOptionError(f"--out {out} exists and is not a directory")
+    check_output_dir("--out", out)  # before the (long) runs
     out.mkdir(parents=True, exist_ok=True)
     chosen = [s for s in SCENARIOS if not args.scenario or s.name in args.scenario]
     rows: list[dict[str, Any]] = []
@@ -120,11 +118,17 @@ def run(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+def plain_text(doc: str) -> str:
+    """``doc`` without reStructuredText markup (``code``, :role:`target`), for ``--help``."""
+    text = re.sub(r":\w+:`~?([^`]+)`", r"\1", doc)
+    return text.replace("``", "")
+
+
 def register(subparsers: Any) -> None:
     p = subparsers.add_parser(
         "reproduce",
         help="reproduce the paper's case study (Figs. 4-10) from the shipped specs",
-        description=__doc__,
+        description=plain_text(__doc__ or ""),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--out", default="results", help="output directory (default: results)")

@@ -4,7 +4,9 @@ Exit codes: 0 when the run ends normally, that is with ``t_end``, ``zeno`` or ``
 (a Zeno model such as the bouncing ball legitimately ends with ``zeno``); 1 when it fails
 (``blocked``, ``solver_failure``, ``non_finite``); 2 for invalid input (spec, options, output
 paths). Output files are written atomically and also after a failed run (they describe it).
-A one-paragraph summary goes to stdout, or to stderr when ``--json -`` writes JSON to stdout.
+Every output path is checked before the run; either all output files are written or none.
+A one-paragraph summary goes to stdout, or to stderr when ``--json -`` or ``--csv -`` writes
+to stdout.
 A progress bar (tqdm) is shown on stderr only when stderr is a terminal.
 """
 
@@ -17,6 +19,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from ..errors import InvalidOptionError, SpecError, known_list
+from ..io import StagedOutputs, check_outputs
 from ..model import HybridAutomaton
 from ..simulate import SOLVE_IVP_METHODS
 from ..trajectory import Trajectory
@@ -27,17 +30,43 @@ __all__ = ["FAILED_CAUSES", "register", "run", "summary"]
 FAILED_CAUSES = frozenset({"blocked", "solver_failure", "non_finite", "memory_limit"})
 
 
+def _plotted_names(option: str, text: str, automaton: HybridAutomaton) -> list[str]:
+    """The comma-separated variables or signals of ``--plot-vars`` / ``--phase``."""
+    names = [v.strip() for v in text.split(",") if v.strip()]
+    known = [*automaton.variables, *(s.name for s in automaton.signals)]
+    unknown = [v for v in names if v not in known]
+    if unknown:
+        raise InvalidOptionError(
+            f"{option}: unknown variable or signal {unknown[0]!r}; variables: "
+            f"{known_list(automaton.variables)}; signals: {known_list(s.name for s in automaton.signals)}"
+        )
+    return names
+
+
+def _plot_signals(automaton: HybridAutomaton, names: list[str] | None) -> dict[str, Any]:
+    """The signal functions among ``names`` (variables are in the trajectory already)."""
+    wanted = set(names or ())
+    return {s.name: s.fn for s in automaton.signals if s.name in wanted}
+
+
+def _phase(args: argparse.Namespace, automaton: HybridAutomaton) -> tuple[str, str] | None:
+    text = getattr(args, "phase", None)
+    if not text:
+        return None
+    if not args.plot:
+        raise InvalidOptionError("--phase draws into the --plot file; give --plot PATH too")
+    names = _plotted_names("--phase", text, automaton)
+    if len(names) != 2:
+        raise InvalidOptionError(f"--phase takes two names X,Y (horizontal, vertical axis), got {text!r}")
+    return names[0], names[1]
+
+
 def _plot_variables(args: argparse.Namespace, automaton: HybridAutomaton) -> list[str] | None:
-    """``--plot-vars`` if given, else the automaton's ``metadata["plot_variables"]``, else all."""
+    """``--plot-vars`` if given, else the automaton's ``metadata["plot_variables"]``, else all.
+    Signals (``HybridAutomaton.signals``) may be named like variables."""
     requested = getattr(args, "plot_vars", None)
     if requested:
-        names = [v.strip() for v in requested.split(",") if v.strip()]
-        unknown = [v for v in names if v not in automaton.variables]
-        if unknown:
-            raise InvalidOptionError(
-                f"--plot-vars: unknown variable {unknown[0]!r}; variables: {known_list(automaton.variables)}"
-            )
-        return names
+        return _plotted_names("--plot-vars", requested, automaton)
     chosen = automaton.metadata.get("plot_variables")
     return [str(v) for v in chosen] if chosen else None
 
@@ -71,12 +100,18 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--t-end", type=float, metavar="T", help="end time (replaces simulation.t_end)")
     parser.add_argument("--method", choices=(*SOLVE_IVP_METHODS, "Euler"), help="integration method")
     parser.add_argument("--json", metavar="PATH|-", help="write the run as JSON (- for stdout)")
-    parser.add_argument("--csv", metavar="PATH", help="write the integrator points as CSV")
+    parser.add_argument("--csv", metavar="PATH|-", help="write the integrator points as CSV (- for stdout)")
     parser.add_argument("--plot", metavar="PATH", help="draw the run (png, svg, pdf, ...)")
     parser.add_argument(
         "--plot-vars",
         metavar="A,B,...",
-        help="variables to draw with --plot (default: the automaton's metadata 'plot_variables', else all)",
+        help="variables or signals to draw with --plot (default: the automaton's metadata "
+        "'plot_variables', else every variable)",
+    )
+    parser.add_argument(
+        "--phase",
+        metavar="X,Y",
+        help="draw the phase plane Y against X (variables or signals) into the --plot file",
     )
     parser.add_argument("--sample", type=int, metavar="N",
                         help="simulate N points drawn from the initial set (initial.box); docs/spaceex.md")
@@ -123,12 +158,9 @@ def _check_outputs(args: argparse.Namespace, filename: str) -> None:
                 f"hybrid simulate: --plot {args.plot}: unknown format {fmt!r}; "
                 f"supported: {', '.join(supported_formats())}"
             )
-    for opt in ("json", "csv", "plot"):
-        value = getattr(args, opt)
-        if value and value != "-" and Path(value).is_dir():
-            problems.append(f"hybrid simulate: --{opt} {value}: is a directory")
     if problems:
         raise SpecError(problems)
+    check_outputs([(f"--{opt}", getattr(args, opt, None)) for opt in ("json", "csv", "plot")])
 
 
 def run(args: argparse.Namespace) -> int:
@@ -146,6 +178,7 @@ def run(args: argparse.Namespace) -> int:
     _check_outputs(args, args.spec)
     spec = load_spec(args.spec, overrides=overrides, t_end=args.t_end, flatten_network=False)
     plot_vars = _plot_variables(args, spec.automaton) if args.plot else None
+    phase = _phase(args, spec.automaton)
     options = spec.options
     if args.method:
         try:
@@ -161,20 +194,20 @@ def run(args: argparse.Namespace) -> int:
         traj = simulate(automaton_for_run(spec), options, progress=progress)
     finally:
         close()
-    out: TextIO = sys.stderr if args.json == "-" else sys.stdout
-    try:
-        if args.json == "-":
-            sys.stdout.write(traj.to_json() + "\n")
-        elif args.json:
-            traj.write_json(args.json)
-        if args.csv:
-            traj.write_csv(args.csv)
+    out: TextIO = sys.stderr if "-" in (args.json, args.csv) else sys.stdout
+    with StagedOutputs() as staged:  # every file or none
+        if args.json and args.json != "-":
+            staged.write_text(args.json, traj.to_json() + "\n")
+        if args.csv and args.csv != "-":
+            staged.write_text(args.csv, traj.to_csv())
         if args.plot:
             from ..plot import plot_trajectory
 
-            plot_trajectory(traj, args.plot, variables=plot_vars)
-    except OSError as exc:
-        print(f"hybrid simulate: error: cannot write output: {exc}", file=sys.stderr)
-        return 2
+            plot_trajectory(traj, staged.path(args.plot), variables=plot_vars, phase=phase,
+                            signals=_plot_signals(spec.automaton, [*(plot_vars or ()), *(phase or ())]))
+    if args.json == "-":
+        sys.stdout.write(traj.to_json() + "\n")
+    if args.csv == "-":
+        sys.stdout.write(traj.to_csv())
     print(summary(traj), file=out)
     return 1 if traj.termination.cause in FAILED_CAUSES else 0
