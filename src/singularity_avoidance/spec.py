@@ -25,6 +25,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from hybrid_automata.errors import SpecError, known_list
+from hybrid_automata.spec.yaml_source import YamlLoader, load_yaml
 from singularity_avoidance.chain import (
     PlanarChain,
     RobotSection,
@@ -179,9 +180,10 @@ def _pydantic_problems(
 
 def parse_robot_document(text: str, filename: str = "<string>") -> RobotDocument:
     """Parse the plug-in's sections of the YAML ``text``; raise ``SpecError``."""
+    # The framework's loader bounds size, nesting and alias expansion (raises SpecError).
+    data, _ = load_yaml(text, filename)
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text)
+        root = yaml.compose(text, Loader=YamlLoader)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)

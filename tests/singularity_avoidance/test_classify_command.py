@@ -83,3 +83,14 @@ def test_through_the_hybrid_cli(spec_2p4r: Path, tmp_path: Path) -> None:
                           timeout=120)
     assert done.returncode == 2
     assert "Traceback" not in done.stderr and "bad.yaml:1:" in done.stderr
+
+
+def test_alias_bomb_is_rejected_by_the_bounded_loader(tmp_path: Path) -> None:
+    lines = ['a0: &a0 ["x", "x", "x", "x", "x", "x", "x", "x", "x"]']
+    for k in range(1, 7):
+        refs = ", ".join([f"*a{k - 1}"] * 9)
+        lines.append(f"a{k}: &a{k} [{refs}]")
+    spec = tmp_path / "bomb.yaml"
+    spec.write_text("\n".join(lines) + "\nrobot: {}\n")
+    with pytest.raises(SpecError, match="aliases"):
+        _run(["classify", str(spec)])
