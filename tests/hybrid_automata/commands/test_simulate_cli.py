@@ -157,6 +157,6 @@ def test_unknown_plot_var_is_invalid_before_the_run(tmp_path: Path) -> None:
     out = tmp_path / "x.png"
     res = hybrid("simulate", str(SPECS / "bouncing_ball.yaml"), "--plot", str(out), "--plot-vars", "x,w")
     assert res.returncode == 2
-    assert "--plot-vars: unknown variable 'w'; variables: v, x" in res.stderr
+    assert "--plot-vars: unknown variable or signal 'w'; variables: v, x" in res.stderr
     assert "Traceback" not in res.stderr
     assert not out.exists()
