@@ -62,7 +62,7 @@ def test_semantic_errors_are_located() -> None:
 
 def test_missing_sections_and_bad_yaml() -> None:
     assert _errors("name: x\n") == ["f.yaml:1:1: (top level): missing required section 'robot'"]
-    assert _errors("robot: [1\n")[0].startswith("f.yaml:2:1: (top level): invalid YAML")
+    assert _errors("robot: [1\n")[0].startswith("f.yaml:2:1: malformed YAML")
     assert "robot.joints: Input should be a valid list" in _errors("robot:\n  joints: 3\n"
                                                                    "  initial: {}\n")[0]
     assert _errors(GOOD.split("states:")[0]) == [
