@@ -2,7 +2,7 @@
 
 The varied ranges form a box, scaled to the unit cube; a choice set is one more coordinate
 (its value index: ``floor(n z)``). scipy's :func:`~scipy.optimize.dual_annealing` (generalised
-simulated annealing with L-BFGS-B local searches, finite-difference step ``1e-4`` of the
+simulated annealing with derivative-free Powell local searches, tolerance ``1e-4`` of the
 range) minimises the property's robustness over the cube (``PropertyResult.robustness``: the
 STL robustness for ``stl``/``always``/``eventually``/``invariants``, the margin to the
 tolerance for ``continuous``, the jumps left for ``max_jumps``), seeded; every evaluation is
@@ -11,9 +11,10 @@ budget, it restarts with the next seed. Runs are the same cached runs as the ran
 
 Dual annealing was preferred to differential evolution (Sobol population of 16) after a small
 experiment on the ball's narrow failure (``v >= -7.6``, 2 % of the range), where it needed far
-fewer runs. On the case study it finds the joint-rate cascade in 3 of 5 seeds within 200 runs,
-PSY-TaLiRo's annealing without local search in 5 of 5 (``benchmarks/bench_falsify.py``,
-docs/verification.md): ``no_local_search=True`` is the next thing to measure.
+fewer runs. Its local searches are Powell's (no derivatives): with finite-difference L-BFGS-B
+it found the case study's joint-rate cascade in 3 of 5 seeds within 200 runs, without local
+search in 5 of 5 but missing the ball's narrow corner, with Powell in 5 of 5 and the corner
+too (``benchmarks/bench_falsify.py``, docs/verification.md).
 
 The first failing point is then handed to hypothesis through an in-memory example database
 (phases *reuse* and *shrink*): hypothesis replays it and shrinks it exactly as it shrinks
@@ -59,6 +60,7 @@ class _Failed(Exception):
         super().__init__("violated")
         self.values = values
         self.result = result
+
 
 
 def _coordinates(varied: Sequence[Varied]) -> list[tuple[int, float, float]]:
@@ -129,7 +131,9 @@ def guided_search(
             objective(np.zeros(0))
         else:
             bounds = [(0.0, 1.0)] * len(coords)
-            local = {"method": "L-BFGS-B", "bounds": bounds, "options": {"eps": FD_STEP}}
+            # Local searches are derivative-free (Powell): robustness is not smooth (a min over
+            # time of a max over atoms), so finite-difference gradients waste runs.
+            local = {"method": "Powell", "bounds": bounds, "options": {"xtol": FD_STEP}}
             restart = 0
             while calls < examples:
                 scipy.optimize.dual_annealing(objective, bounds, seed=seed + restart, maxfun=examples,
