@@ -31,6 +31,8 @@ class RunStop(Exception):
         self.cause = cause
         self.t = float(t)
         self.message = message
+        #: ``(ts, ys)`` of a piece of flow that ended with this stop, when the raiser has one.
+        self.points: tuple[FloatArray, FloatArray] | None = None
 
 
 

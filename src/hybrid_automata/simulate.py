@@ -34,7 +34,6 @@ simulations; it is there for comparison.
 
 from __future__ import annotations
 
-import bisect
 import itertools
 import math
 import time as _time
@@ -46,9 +45,10 @@ import scipy.integrate
 
 from .boundary import BoundaryError
 from .crossing_scan import first_hidden_crossing
+from .dense_output import PiecewiseDense, dense_bytes
 from .discrete import DiscretePhase, RunStop
 from .errors import HybridAutomatonError
-from .expressions import evaluate_condition
+from .euler import euler_segment
 from .model import FloatArray, HybridAutomaton
 from .options import SOLVE_IVP_METHODS, SimulationOptions
 from .runtime import CompiledAutomaton, CompiledLocation
@@ -285,7 +285,7 @@ class _Runner:
             dense = None
         if record == "jumps" and len(ts) > 2:
             ts, ys = ts[[0, -1]], ys[[0, -1]]
-        self._count_bytes(ts.nbytes + ys.nbytes + _dense_bytes(dense))
+        self._count_bytes(ts.nbytes + ys.nbytes + dense_bytes(dense))
         if self.segments and self.segments[-1].j == j:
             prev = self.segments[-1]
             was_point = len(prev.ts) == 1
@@ -314,36 +314,6 @@ class _Runner:
                 dense=None if dense is None else PiecewiseDense(float(ts[0]), dense),
             )
         )
-
-    # -- fixed-step Euler -----------------------------------------------------------------
-    def _euler(self, loc: CompiledLocation, t: float, y: FloatArray, j: int) -> tuple[float, FloatArray]:
-        """Fixed-step Euler until a guard holds or the invariant fails at a step's end."""
-        dt = self.opt.euler_dt
-        t_end = self.opt.t_end
-        ts = [t]
-        ys = [y.copy()]
-        try:
-            while t < t_end - 1e-12 * max(1.0, abs(t_end)):
-                h = min(dt, t_end - t)
-                y = y + h * self._rhs(loc, t, y)
-                t = t + h
-                if t_end - t <= 1e-12 * max(1.0, abs(t_end)):
-                    t = float(t_end)  # no sliver step (and no endless loop) from rounding of t
-                ts.append(t)
-                ys.append(y.copy())
-                if not np.all(np.isfinite(y)):
-                    raise RunStop("non_finite", t, f"location {loc.name!r}: state not finite at t={t:.12g}")
-                view = self.discrete.view(loc, t, y)
-                holds = lambda a, v=view: a.holds(v.value(a))  # noqa: E731
-                if any(evaluate_condition(e.guard, holds) for _, e in loc.edges):
-                    break
-                if not evaluate_condition(loc.invariant, holds):
-                    break
-        except BoundaryError as exc:
-            raise RunStop("non_finite", t, str(exc)) from None
-        finally:
-            self._append(j, loc.name, np.array(ts), np.array(ys), None)
-        return t, y
 
     # -- main loop ------------------------------------------------------------------------
     def _stall_message(self, loc_name: str, t: float) -> str:
@@ -413,7 +383,13 @@ class _Runner:
                     break
                 t_before = t
                 if opt.method == "Euler":
-                    t, y = self._euler(loc, t, y, j)
+                    try:
+                        t, y, ts, ys = euler_segment(loc, t, y, self.opt, self._rhs, self.discrete)
+                    except RunStop as stop:
+                        if stop.points is not None:
+                            self._append(j, loc.name, *stop.points, None)
+                        raise
+                    self._append(j, loc.name, ts, ys, None)
                 else:
                     t, y = self._integrate(loc, t, y, j)
                 if t - t_before > TIME_RESOLUTION * max(1.0, abs(t)):
@@ -443,43 +419,6 @@ class _Runner:
             options=opt.to_dict(),
             stats=dict(self.stats),
         )
-
-
-class PiecewiseDense:
-    """Dense output of a segment integrated in pieces (breakpoints, chunks): ``(t)`` picks the
-    piece that covers ``t`` by bisection."""
-
-    def __init__(self, t_start: float, dense: Any) -> None:
-        self._starts: list[float] = [t_start]
-        self._pieces: list[Any] = [dense]
-
-    def append(self, t_start: float, dense: Any) -> None:
-        self._starts.append(t_start)
-        self._pieces.append(dense)
-
-    def __call__(self, t: Any) -> FloatArray:
-        if np.ndim(t) == 0:
-            i = max(bisect.bisect_left(self._starts, t) - 1, 0)
-            return np.asarray(self._pieces[i](t), dtype=float)
-        ts = np.asarray(t, dtype=float)
-        which = np.maximum(np.searchsorted(self._starts, ts, side="left") - 1, 0)
-        parts = {int(i): np.asarray(self._pieces[int(i)](ts[which == i]), dtype=float)
-                 for i in np.unique(which)}
-        first = next(iter(parts.values()))
-        out = np.empty((first.shape[0], ts.size))
-        for i, values in parts.items():
-            out[:, which == i] = values
-        return out
-
-
-def _dense_bytes(dense: Any) -> int:
-    """Approximate memory of a ``solve_ivp`` dense output (its interpolants' arrays)."""
-    total = 0
-    for interp in getattr(dense, "interpolants", ()) or ():
-        for value in vars(interp).values():
-            if isinstance(value, np.ndarray):
-                total += value.nbytes
-    return total
 
 
 def simulate(
