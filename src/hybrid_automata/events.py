@@ -79,6 +79,9 @@ class SlotValues:
         self._last_y: bytes = b""
         self._last: list[float] = []
         self._last_raw: list[float] = []
+        self._grid_key: tuple[np.ndarray | None, np.ndarray | None] = (None, None)
+        self._grid_raw = np.empty((0, 0))
+        self._grid_psi: np.ndarray | None = None
 
     def slot(self, atom: Atom) -> int:
         return self._index[atom.s.text]
@@ -125,23 +128,33 @@ class SlotValues:
         return self._last_raw
 
     def raw_grid(self, ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
-        """Plain ``s`` at every grid point: shape (n_slots, n_points)."""
-        try:
-            full = self._loc.atom_values_grid(ts, ys)
-        except (HybridAutomatonError, ArithmeticError, ValueError, TypeError) as exc:
-            raise BoundaryError(f"location {self._loc.name!r}: {exc}") from None
-        return np.asarray(full, dtype=float)[self._columns, :]
+        """Plain ``s`` at every grid point: shape (n_slots, n_points). The scan hands every
+        event the same arrays: the last grid is remembered (by identity), so the atoms are
+        evaluated once per scan, not once per event."""
+        if ts is not self._grid_key[0] or ys is not self._grid_key[1]:
+            try:
+                full = self._loc.atom_values_grid(ts, ys)
+            except (HybridAutomatonError, ArithmeticError, ValueError, TypeError) as exc:
+                raise BoundaryError(f"location {self._loc.name!r}: {exc}") from None
+            self._grid_key = (ts, ys)
+            self._grid_raw = np.asarray(full, dtype=float)[self._columns, :]
+            self._grid_psi = None
+        return self._grid_raw
 
     def grid(self, ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
         """``psi`` at every grid point: shape (n_slots, n_points); ``ys`` is (n_vars, n_points).
         One array call for the raw values; per-point work only where an atom is near zero."""
         raw = self.raw_grid(ts, ys)
+        if self._grid_psi is not None:
+            return self._grid_psi
+        psi = raw.copy()
         kinds = np.array(self._resting_kinds)[:, None]
         near = np.flatnonzero(np.any((np.abs(raw) <= np.array(self._near)[:, None]) & kinds, axis=0))
         for j in near:
             y = np.ascontiguousarray(ys[:, j])
-            raw[:, j] = self._rest(float(ts[j]), y, [float(v) for v in raw[:, j]])
-        return raw
+            psi[:, j] = self._rest(float(ts[j]), y, [float(v) for v in raw[:, j]])
+        self._grid_psi = psi
+        return psi
 
 
 #: No band is wider than this many ``event_tol`` (a cheap pre-test before a band is computed).
