@@ -105,7 +105,8 @@ class AtomScales:
 class PointView:
     """Atom values, bands, slopes and truths at one point ``(t, y)`` of one location.
 
-    ``rhs(loc, t, y)`` gives the flow (for slopes); ``spent`` holds the surface keys that a
+    ``rhs(loc, t, y)`` gives the flow (for slopes) unless ``tangent`` (``dy/dt`` along the
+    computed solution through this point) is given; ``spent`` holds the surface keys that a
     jump at this instant relied on. Every quantity is computed at most once.
     """
 
@@ -119,6 +120,7 @@ class PointView:
         scales: AtomScales,
         rhs: Callable[[CompiledLocation, float, FloatArray], FloatArray],
         spent: frozenset[str] | set[str] = frozenset(),
+        tangent: FloatArray | None = None,
     ) -> None:
         self.loc = loc
         self.t = t
@@ -128,12 +130,18 @@ class PointView:
         self._scales = scales
         self._rhs = rhs
         self.spent = spent
-        self._dy: FloatArray | None = None
+        self._dy: FloatArray | None = tangent
         self._s: dict[str, float] = {}
         self._band: dict[str, float] = {}
         self._slope: dict[str, float] = {}
+        self._scale_row: list[float] | None = None
 
     # -- raw quantities -------------------------------------------------------------------
+    def _slot(self, atom: Atom) -> int | None:
+        fns = self.loc.functions
+        slot = fns._slot_by_id.get(id(atom))
+        return slot if slot is not None else fns.find_slot(atom)
+
     def value(self, atom: Atom) -> float:
         """The signed function ``s`` of ``atom`` here; :class:`BoundaryError` if undefined."""
         key = atom.s.text
@@ -159,7 +167,14 @@ class PointView:
         key = atom.s.text
         b = self._band.get(key)
         if b is None:
-            b = self.event_tol * (1.0 + self._scales.scale(atom, self.scope))
+            slot = self._slot(atom)
+            if slot is not None and self._scale_row is None:
+                self._scale_row = self.loc.functions.scale_list(self.t, self.y) or []
+            if slot is not None and self._scale_row:
+                scale = self._scale_row[slot]
+            else:
+                scale = self._scales.scale(atom, self.scope)
+            b = self.event_tol * (1.0 + scale)
             self._band[key] = b
         return b
 

@@ -41,11 +41,14 @@ def first_hidden_crossing(
     t0: float,
     t_stop: float,
     dense_checks: int,
+    stopped_by: SegmentEvent | None = None,
 ) -> tuple[float, SegmentEvent] | None:
     """The earliest crossing before ``t_stop`` that the solver's step-end test missed.
 
     A sign change whose left sample is ``t0`` with the value within the event's start band
-    (``event.band0``) is the start, not a crossing. Returns ``(time, event)`` or ``None``.
+    (``event.band0``) is the start, not a crossing; one of ``stopped_by`` (the event whose
+    root ends the segment at ``t_stop``) in the last sample interval is that root. Returns
+    ``(time, event)`` or ``None``.
     """
     if not events or sol.sol is None or len(sol.t) < 2:
         return None
@@ -63,7 +66,10 @@ def first_hidden_crossing(
         g = ev.on_grid(grid, states)
         if not np.all(np.isfinite(g)):
             continue
+        last = len(grid) - 2 if ev is stopped_by else len(grid)
         for i in _sign_changes(g, ev.direction):
+            if i >= last:
+                break
             lo, hi = float(grid[i]), float(grid[i + 1])
             if best is not None and lo >= best[0]:
                 break

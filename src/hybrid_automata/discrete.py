@@ -81,8 +81,14 @@ class DiscretePhase:
         if sv is None:
             atoms = [a for _, e in loc.edges for a in condition_atoms(e.guard)] + list(loc.invariant_atoms)
 
-            def probe(t: float, y: FloatArray, loc: CompiledLocation = loc) -> PointView:
-                return self.view(loc, t, y)
+            def probe(
+                t: float, y: FloatArray, tangent: FloatArray | None, loc: CompiledLocation = loc
+            ) -> PointView:
+                if tangent is None:
+                    return self.view(loc, t, y)
+                return PointView(
+                    loc, t, y, event_tol=self.opt.event_tol, scales=self.scales, rhs=self.rhs, tangent=tangent
+                )
 
             sv = SlotValues(loc, atoms, probe, self.opt.event_tol)
             self._slots[loc.name] = sv

@@ -35,6 +35,7 @@ from .boundary import BoundaryError, PointView
 from .errors import HybridAutomatonError
 from .expressions import And, Atom, Condition
 from .runtime import CompiledLocation
+from .stepping import current_tangent, solution_tangent
 
 __all__ = ["Robustness", "SegmentEvent", "SlotValues", "build_robustness"]
 
@@ -54,13 +55,18 @@ class SlotValues:
     atom_values``, one call for all atoms, memoised on the last point); a
     :class:`~hybrid_automata.boundary.PointView` (``probe``) is built only at points where
     some atom is close enough to zero for its band to matter.
+
+    While ``following`` is set (the runner sets it for the flowing location), a slope is taken
+    along the computed solution: the tangent of the solver's current step
+    (:func:`~hybrid_automata.stepping.current_tangent`), or of ``trajectory`` (a finished
+    segment's dense output, for the scan) when that is set; no flow evaluation is needed.
     """
 
     def __init__(
         self,
         loc: CompiledLocation,
         atoms: Sequence[Atom],
-        probe: Callable[[float, np.ndarray], PointView],
+        probe: Callable[[float, np.ndarray, np.ndarray | None], PointView],
         event_tol: float,
     ) -> None:
         self.atoms: list[Atom] = []
@@ -79,9 +85,21 @@ class SlotValues:
         self._last_y: bytes = b""
         self._last: list[float] = []
         self._last_raw: list[float] = []
+        #: psi at the last few points computed one at a time (the scan's grid shares the
+        #: segment's start and its end with the solver's own evaluations).
+        self._recent: dict[tuple[float, bytes], list[float]] = {}
         self._grid_key: tuple[np.ndarray | None, np.ndarray | None] = (None, None)
         self._grid_raw = np.empty((0, 0))
         self._grid_psi: np.ndarray | None = None
+        self.following = False
+        self.trajectory: Any = None
+
+    def _tangent(self, t: float) -> np.ndarray | None:
+        if not self.following:
+            return None
+        if self.trajectory is not None:
+            return solution_tangent(self.trajectory, t)
+        return current_tangent(t)
 
     def slot(self, atom: Atom) -> int:
         return self._index[atom.s.text]
@@ -102,7 +120,7 @@ class SlotValues:
             if not self._resting_kinds[i] or abs(s) > self._near[i]:
                 continue
             if view is None:
-                view = self._probe(t, y)
+                view = self._probe(t, y, self._tangent(t))
                 psi = list(raw)
             a = self.atoms[i]
             band = view.band(a)
@@ -118,6 +136,10 @@ class SlotValues:
         raw = self._values(t, y)
         psi = self._rest(t, y, raw)
         self._last_t, self._last_y, self._last, self._last_raw = t, key, psi, raw
+        if psi is not raw:
+            if len(self._recent) >= _RECENT:
+                del self._recent[next(iter(self._recent))]
+            self._recent[(t, key)] = psi
 
     def at(self, t: float, y: np.ndarray) -> list[float]:
         self._compute(t, y)
@@ -152,13 +174,18 @@ class SlotValues:
         near = np.flatnonzero(np.any((np.abs(raw) <= np.array(self._near)[:, None]) & kinds, axis=0))
         for j in near:
             y = np.ascontiguousarray(ys[:, j])
-            psi[:, j] = self._rest(float(ts[j]), y, [float(v) for v in raw[:, j]])
+            tj = float(ts[j])
+            known = self._recent.get((tj, y.tobytes()))
+            psi[:, j] = known if known is not None else self._rest(tj, y, [float(v) for v in raw[:, j]])
         self._grid_psi = psi
         return psi
 
 
 #: No band is wider than this many ``event_tol`` (a cheap pre-test before a band is computed).
 _BAND_CAP = 1e7
+
+#: How many points :class:`SlotValues` remembers the resting-aware values of.
+_RECENT = 8
 
 #: An atom's band is recomputed when ``|s|`` is within this many of its last band.
 _NEAR = 100.0

@@ -76,6 +76,9 @@ class LocationFunctions:
         self._memo_t = math.nan
         self._memo_y = b""
         self._memo_list: list[float] = []
+        self._scales_fn: VectorFunction | None = None
+        self._scales_failed = False
+        self._scales_memo: tuple[float, bytes, list[float]] = (math.nan, b"", [])
 
     # -- building -------------------------------------------------------------------------
     def vector(self, outputs: Sequence[Output], where: str | None = None) -> VectorFunction:
@@ -125,6 +128,46 @@ class LocationFunctions:
                 ]
             )
         return self._atoms_fn
+
+    @property
+    def scales_function(self) -> VectorFunction | None:
+        """The band scales ``sum_a |ds/da| * (1 + |a|)`` of all atoms in one function (see
+        :mod:`hybrid_automata.boundary`), or ``None`` when sympy cannot differentiate one."""
+        if self._scales_fn is None and not self._scales_failed:
+            try:
+                outputs = []
+                for atom, sym in zip(self.atoms, self._atom_syms, strict=True):
+                    terms = [
+                        sympy.Abs(sympy.diff(sym, a)) * (1 + sympy.Abs(a))
+                        for a in sorted(sym.free_symbols, key=str)
+                    ]
+                    total = sympy.Add(*terms) if terms else sympy.Integer(0)
+                    total = total.replace(sympy.DiracDelta, lambda *_: sympy.Integer(0))
+                    outputs.append(Output(f"scale of {atom.text!r}", atom.text, total))
+                self._scales_fn = self.vector(outputs)
+            except Exception:  # sympy may refuse to differentiate: per-atom fallback
+                self._scales_failed = True
+        return self._scales_fn
+
+    def scale_list(self, t: float, y: FloatArray) -> list[float] | None:
+        """The band scales of all atoms at ``(t, y)`` (memoised on the last point), or
+        ``None`` when they are not available or not finite there."""
+        fn = self.scales_function
+        if fn is None:
+            return None
+        yb = y.tobytes()
+        memo = self._scales_memo
+        if t == memo[0] and yb == memo[1]:
+            return memo[2]
+        try:
+            ext = self.loc.external_values(fn.externals, t, y) if fn.externals else ()
+            vals = [float(v) for v in fn.point(t, fn.select(y), ext)]
+        except (EvaluationError, ArithmeticError, ValueError, TypeError):
+            return None
+        if not all(math.isfinite(v) for v in vals):
+            return None
+        self._scales_memo = (t, yb, vals)
+        return vals
 
     # -- evaluation -----------------------------------------------------------------------
     def evaluate(self, fn: VectorFunction, t: float, y: FloatArray) -> FloatArray:

@@ -41,7 +41,6 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-import scipy.integrate
 
 from .boundary import BoundaryError
 from .crossing_scan import first_hidden_crossing
@@ -53,6 +52,7 @@ from .model import FloatArray, HybridAutomaton
 from .options import SOLVE_IVP_METHODS, SimulationOptions
 from .runtime import CompiledAutomaton, CompiledLocation
 from .segment_events import TIME_RESOLUTION, segment_events
+from .stepping import integrate_flow
 from .trajectory import Jump, Segment, Termination, Trajectory
 
 __all__ = ["SOLVE_IVP_METHODS", "SimulationOptions", "simulate"]
@@ -99,8 +99,18 @@ class _Runner:
         self._max_bytes = options.max_memory_mb * 2**20
         self._chunk_span = span / 1000 if span > 0 else math.inf
         self._progress_t = options.t0
+        self._memo_t: float | None = None
+        self._memo_loc: CompiledLocation | None = None
+        self._memo_y = b""
+        self._memo_dy = np.empty(0)
 
     def _rhs(self, loc: CompiledLocation, t: float, y: FloatArray) -> FloatArray:
+        """The flow of ``loc`` at ``(t, y)``, counted, with typed failures. The last point is
+        remembered: a slope taken at a segment's start and the solver's first evaluation
+        there cost one evaluation."""
+        key = y.tobytes()
+        if t == self._memo_t and loc is self._memo_loc and key == self._memo_y:
+            return self._memo_dy.copy()
         self.stats["rhs_evaluations"] += 1
         n = self.stats["rhs_evaluations"]
         if self.progress is not None and n % _PROGRESS_EVERY == 0 and t > self._progress_t:
@@ -131,6 +141,7 @@ class _Runner:
                 t,
                 f"location {loc.name!r}: derivative of {', '.join(bad)} is not finite at t={t:.12g}",
             )
+        self._memo_t, self._memo_loc, self._memo_y, self._memo_dy = t, loc, key, dy
         return dy
 
     # -- discrete phase -------------------------------------------------------------------
@@ -200,41 +211,46 @@ class _Runner:
         fun = lambda tt, yy: self._rhs(loc, tt, yy)  # noqa: E731
         fns = [ev.as_solver_event() for ev in events]
         self.stats["solver_calls"] += 1
-        kwargs: dict[str, Any] = {"rtol": self.opt.rtol, "atol": self.opt.atol, "max_step": max_step}
-        if self.opt.first_step is not None:
-            kwargs["first_step"] = self.opt.first_step
         t_bound = self._next_breakpoint(t, y)
         if self.opt.record != "dense":  # bounded memory: at most ~_CHUNK_STEPS steps a call
             t_bound = min(t_bound, t + self._chunk_span)
+        slots = self.discrete.slots(loc)
+        slots.following = True
         try:
-            sol = scipy.integrate.solve_ivp(
+            sol = integrate_flow(
                 fun,
-                (t, t_bound),
+                t,
                 y,
+                t_bound,
                 method=self.opt.method,
-                events=fns or None,
-                dense_output=True,
-                **kwargs,
+                events=fns,
+                rtol=self.opt.rtol,
+                atol=self.opt.atol,
+                max_step=max_step,
+                first_step=self.opt.first_step,
             )
+            if sol.status == -1:
+                self._append(j, loc.name, sol.t, sol.y.T, sol.sol)
+                t_fail, y_fail = float(sol.t[-1]), np.array(sol.y[:, -1], dtype=float)
+                blowup = self._blowup(loc, t_fail, y_fail)
+                if blowup is not None:
+                    raise RunStop("non_finite", t_fail, f"location {loc.name!r}: {blowup} ({sol.message})")
+                raise RunStop(
+                    "solver_failure", t_fail, f"location {loc.name!r}: the solver failed: {sol.message}"
+                )
+            t_stop = float(sol.t[-1])
+            y_stop = np.array(sol.y[:, -1], dtype=float)
+            if len(sol.t) > 1 and t_stop > t:
+                self._chunk_span = _CHUNK_STEPS * (t_stop - t) / (len(sol.t) - 1)
+            self._last_stop = ", ".join(events[k].what for k in sol.fired)
+            slots.trajectory = sol.sol
+            stopped_by = events[sol.fired[0]] if sol.fired else None
+            hidden = first_hidden_crossing(sol, events, t, t_stop, self.opt.dense_checks, stopped_by)
         except BoundaryError as exc:
             raise RunStop("non_finite", t, str(exc)) from None
-        if sol.status == -1:
-            self._append(j, loc.name, sol.t, sol.y.T, sol.sol)
-            t_fail, y_fail = float(sol.t[-1]), np.array(sol.y[:, -1], dtype=float)
-            blowup = self._blowup(loc, t_fail, y_fail)
-            if blowup is not None:
-                raise RunStop("non_finite", t_fail, f"location {loc.name!r}: {blowup} ({sol.message})")
-            raise RunStop("solver_failure", t_fail, f"location {loc.name!r}: solve_ivp failed: {sol.message}")
-        t_stop = float(sol.t[-1])
-        y_stop = np.array(sol.y[:, -1], dtype=float)
-        if len(sol.t) > 1 and t_stop > t:
-            self._chunk_span = _CHUNK_STEPS * (t_stop - t) / (len(sol.t) - 1)
-        fired = [ev.what for ev, te in zip(events, sol.t_events or [], strict=False) if len(te)]
-        self._last_stop = ", ".join(fired)
-        try:
-            hidden = first_hidden_crossing(sol, events, t, t_stop, self.opt.dense_checks)
-        except BoundaryError as exc:
-            raise RunStop("non_finite", t, str(exc)) from None
+        finally:
+            slots.following = False
+            slots.trajectory = None
         ts, ys = sol.t, sol.y.T
         if hidden is not None:
             self.stats["missed_crossings_recovered"] += 1

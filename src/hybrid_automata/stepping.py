@@ -1,0 +1,215 @@
+"""One flow segment with terminal events, stepped directly on SciPy's ODE solvers.
+
+:func:`integrate_flow` is ``scipy.integrate.solve_ivp(..., events=..., dense_output=True)``
+for this project's case (every event terminal, no ``t_eval``), with the same solver classes,
+the same sign-change test (``find_active_events``) and the same root finder (Brent's method
+on the step's dense output, ``xtol = rtol = 4 eps``), so event times agree with
+``solve_ivp`` to the last bit. What it adds:
+
+* the per-call overhead of ``solve_ivp`` (argument checks, result assembly) is gone;
+* while the solver is inside a step, :func:`current_tangent` gives the derivative of the
+  step's interpolant, ``dy/dt`` along the computed solution, without evaluating the flow:
+  the event functions use it to tell a resting atom from a moving one (see
+  :mod:`hybrid_automata.events`).
+
+Time runs forward (``t_bound >= t0``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import scipy.integrate
+import scipy.optimize
+
+from .model import FloatArray
+
+__all__ = ["SOLVERS", "FlowResult", "integrate_flow", "interpolant_tangent", "solution_tangent"]
+
+#: The solver classes behind the ``method`` names (those of ``solve_ivp``).
+SOLVERS: dict[str, type[scipy.integrate.OdeSolver]] = {
+    "RK23": scipy.integrate.RK23,
+    "RK45": scipy.integrate.RK45,
+    "DOP853": scipy.integrate.DOP853,
+    "Radau": scipy.integrate.Radau,
+    "BDF": scipy.integrate.BDF,
+    "LSODA": scipy.integrate.LSODA,
+}
+
+_EPS = float(np.finfo(float).eps)
+
+#: Central-difference step, relative to the step length, for interpolants without an exact
+#: derivative (Radau, BDF, LSODA).
+_TANGENT_STEP = 1e-3
+
+
+#: Steps in a row that do not advance time (LSODA can return such steps forever, e.g. for a
+#: derivative of 1e300) before the segment ends as a solver failure.
+_MAX_IDLE_STEPS = 100
+
+
+@dataclass
+class FlowResult:
+    """What :func:`integrate_flow` returns, named as ``solve_ivp``'s result.
+
+    ``t`` (n_points,) and ``y`` (n_vars, n_points) are the accepted step points (the last one
+    is the event's root when one fired); ``sol`` the dense output over them (``None`` with a
+    single point); ``status`` 0 (reached ``t_bound``), 1 (a terminal event) or -1 (the solver
+    failed, ``message`` says why); ``fired`` the indices of the events whose roots lie at or
+    before the stop, earliest first.
+    """
+
+    t: FloatArray
+    y: FloatArray
+    sol: Any
+    status: int
+    message: str
+    fired: list[int] = field(default_factory=list)
+
+
+class _Context:
+    """The interpolant of the step the solver is in (for :func:`current_tangent`)."""
+
+    interpolant: Any = None
+
+
+_CONTEXT = _Context()
+
+
+def current_tangent(t: float) -> FloatArray | None:
+    """``dy/dt`` of the current step's interpolant at ``t``, or ``None`` outside a step."""
+    interp = _CONTEXT.interpolant
+    if interp is None or not interp.t_min <= t <= interp.t_max:
+        return None
+    return interpolant_tangent(interp, t)
+
+
+def interpolant_tangent(interp: Any, t: float) -> FloatArray:
+    """The time derivative of one step's dense output at ``t`` (exact for the RK family)."""
+    h = interp.t_max - interp.t_min
+    kind = type(interp).__name__
+    if kind == "RkDenseOutput":  # RK23, RK45: y = y_old + h Q [x, x^2, ...], x = (t - t_old) / h
+        Q = interp.Q
+        x = (t - interp.t_old) / interp.h
+        powers = np.arange(1, Q.shape[1] + 1, dtype=float)
+        return np.asarray(Q @ (powers * x ** (powers - 1)), dtype=float)
+    if kind == "Dop853DenseOutput":  # DOP853: nested Horner form in x and 1 - x
+        F = interp.F
+        x = (t - interp.t_old) / interp.h
+        y = np.zeros_like(interp.y_old)
+        dy = np.zeros_like(interp.y_old)
+        for i, f in enumerate(reversed(F)):
+            y = y + f
+            if i % 2 == 0:
+                dy, y = dy * x + y, y * x
+            else:
+                dy, y = dy * (1 - x) - y, y * (1 - x)
+        return np.asarray(dy / interp.h, dtype=float)
+    delta = _TANGENT_STEP * h if h > 0 else 1e-8 * max(1.0, abs(t))
+    return np.asarray((interp(t + delta) - interp(t - delta)) / (2 * delta), dtype=float)
+
+
+def solution_tangent(sol: Any, t: float) -> FloatArray | None:
+    """``dy/dt`` of a segment's dense output (an ``OdeSolution``) at ``t``."""
+    if sol is None or not sol.t_min <= t <= sol.t_max:
+        return None
+    i = int(np.searchsorted(sol.ts, t, side="right")) - 1
+    i = min(max(i, 0), len(sol.interpolants) - 1)
+    return interpolant_tangent(sol.interpolants[i], t)
+
+
+def integrate_flow(
+    fun: Callable[[float, FloatArray], FloatArray],
+    t0: float,
+    y0: FloatArray,
+    t_bound: float,
+    *,
+    method: str,
+    events: Sequence[Any],
+    rtol: float,
+    atol: float,
+    max_step: float,
+    first_step: float | None = None,
+) -> FlowResult:
+    """Integrate ``fun`` from ``(t0, y0)`` until ``t_bound`` or the first terminal event.
+
+    ``events`` are callables ``g(t, y)`` with a ``direction`` attribute (as for
+    ``solve_ivp``; all are terminal). Exceptions raised by ``fun`` or the events propagate.
+    """
+    kwargs: dict[str, Any] = {"rtol": rtol, "atol": atol, "max_step": max_step}
+    if first_step is not None:
+        kwargs["first_step"] = first_step
+    solver = SOLVERS[method](fun, t0, y0, t_bound, **kwargs)
+    directions = np.array([float(getattr(ev, "direction", 0.0)) for ev in events])
+    g = np.array([ev(t0, y0) for ev in events], dtype=float) if len(events) else np.empty(0)
+    ts: list[float] = [t0]
+    ys: list[FloatArray] = [np.asarray(y0, dtype=float)]
+    interpolants: list[Any] = []
+    status: int | None = None
+    message = ""
+    fired: list[int] = []
+    idle = 0
+    try:
+        while status is None:
+            message = solver.step() or ""
+            if solver.status == "finished":
+                status = 0
+            elif solver.status == "failed":
+                status = -1
+                break
+            t_old, t, y = solver.t_old, solver.t, solver.y
+            if t > t_old:
+                idle = 0
+            else:
+                idle += 1
+                if idle >= _MAX_IDLE_STEPS:
+                    status = -1
+                    message = f"{method} makes no progress at t={t:.12g} ({idle} zero-length steps)"
+                    break
+            interp = solver.dense_output()
+            interpolants.append(interp)
+            if len(events):
+                _CONTEXT.interpolant = interp
+                g_new = np.array([ev(t, y) for ev in events], dtype=float)
+                active = _active(g, g_new, directions)
+                if active.size:
+                    roots = np.array([_root(events[k], interp, t_old, t) for k in active])
+                    order = np.argsort(roots, kind="stable")
+                    fired = [int(k) for k in active[order]]
+                    status = 1
+                    t = float(roots[order[0]])
+                    y = interp(t)
+                g = g_new
+            if len(ts) > 1 and ts[-1] == t:
+                interpolants.pop()
+            else:
+                ts.append(t)
+                ys.append(y)
+    finally:
+        _CONTEXT.interpolant = None
+    if status == 0:
+        message = "The solver successfully reached the end of the integration interval."
+    elif status == 1:
+        message = "A termination event occurred."
+    t_arr = np.array(ts)
+    sol = None
+    if interpolants:
+        sol = scipy.integrate.OdeSolution(t_arr, interpolants, alt_segment=method in ("BDF", "LSODA"))
+    return FlowResult(t_arr, np.vstack(ys).T, sol, -1 if status is None else status, message, fired)
+
+
+def _active(g: FloatArray, g_new: FloatArray, direction: FloatArray) -> np.ndarray:
+    """Events whose function changed sign in their direction (``solve_ivp``'s rule)."""
+    up = (g <= 0) & (g_new >= 0)
+    down = (g >= 0) & (g_new <= 0)
+    mask = (up & (direction > 0)) | (down & (direction < 0)) | ((up | down) & (direction == 0))
+    return np.nonzero(mask)[0]
+
+
+def _root(event: Any, interp: Any, t_old: float, t: float) -> float:
+    return float(
+        scipy.optimize.brentq(lambda tt: event(tt, interp(tt)), t_old, t, xtol=4 * _EPS, rtol=4 * _EPS)
+    )

@@ -1,0 +1,112 @@
+"""The direct stepping loop against solve_ivp, and the interpolant tangents."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.integrate
+
+from hybrid_automata.stepping import SOLVERS, current_tangent, integrate_flow, interpolant_tangent
+
+
+def _oscillator(t: float, y: np.ndarray) -> np.ndarray:
+    return np.array([y[1], -y[0] - 0.1 * y[1]])
+
+
+def _event(direction: float):  # type: ignore[no-untyped-def]
+    def g(t: float, y: np.ndarray) -> float:
+        return float(y[0] - 0.3)
+
+    g.direction = direction  # type: ignore[attr-defined]
+    g.terminal = True  # type: ignore[attr-defined]
+    return g
+
+
+@pytest.mark.parametrize("method", sorted(SOLVERS))
+@pytest.mark.parametrize("direction", [1.0, -1.0, 0.0])
+def test_event_time_and_points_equal_solve_ivp(method: str, direction: float) -> None:
+    y0 = np.array([1.0, 0.0])
+    ev = _event(direction)
+    kw = {"rtol": 1e-9, "atol": 1e-11, "max_step": 0.3}
+    ref = scipy.integrate.solve_ivp(
+        _oscillator, (0.0, 20.0), y0, method=method, events=ev, dense_output=True, **kw
+    )
+    got = integrate_flow(_oscillator, 0.0, y0, 20.0, method=method, events=[ev], **kw)
+    assert ref.status == got.status == 1
+    assert got.t[-1] == ref.t_events[0][0]
+    np.testing.assert_array_equal(got.t, ref.t)
+    np.testing.assert_array_equal(got.y, ref.y)
+    assert got.fired == [0]
+    mid = 0.5 * (got.t[1] + got.t[2])
+    np.testing.assert_array_equal(got.sol(mid), ref.sol(mid))
+
+
+def test_reaches_t_bound_without_events() -> None:
+    got = integrate_flow(
+        _oscillator,
+        0.0,
+        np.array([1.0, 0.0]),
+        2.0,
+        method="RK45",
+        events=[],
+        rtol=1e-8,
+        atol=1e-10,
+        max_step=np.inf,
+    )
+    assert got.status == 0 and got.t[-1] == 2.0 and got.fired == []
+
+
+@pytest.mark.parametrize("method", sorted(SOLVERS))
+def test_interpolant_tangent_is_the_flow_along_the_solution(method: str) -> None:
+    y0 = np.array([1.0, 0.0])
+    got = integrate_flow(
+        _oscillator, 0.0, y0, 3.0, method=method, events=[], rtol=1e-10, atol=1e-12, max_step=0.2
+    )
+    for interp in got.sol.interpolants[1:]:
+        for x in (0.0, 0.37, 1.0):
+            t = interp.t_min + x * (interp.t_max - interp.t_min)
+            dy = interpolant_tangent(interp, t)
+            np.testing.assert_allclose(dy, _oscillator(t, interp(t)), rtol=0, atol=1e-5)
+
+
+def test_current_tangent_exists_only_inside_a_step() -> None:
+    seen: list[np.ndarray | None] = []
+
+    def g(t: float, y: np.ndarray) -> float:
+        seen.append(current_tangent(t))
+        return float(y[0] + 2.0)  # never crosses
+
+    g.direction = 0.0  # type: ignore[attr-defined]
+    integrate_flow(
+        _oscillator,
+        0.0,
+        np.array([1.0, 0.0]),
+        1.0,
+        method="DOP853",
+        events=[g],
+        rtol=1e-8,
+        atol=1e-10,
+        max_step=0.5,
+    )
+    assert seen[0] is None  # the start: no step yet
+    assert all(s is not None for s in seen[1:]) and len(seen) > 1
+    assert current_tangent(0.5) is None  # after the segment
+
+
+def test_a_solver_that_makes_no_progress_fails_instead_of_looping() -> None:
+    def blowup(t: float, y: np.ndarray) -> np.ndarray:
+        return np.array([0.0, 1e300])
+
+    got = integrate_flow(
+        blowup,
+        0.0,
+        np.array([8.0, 3.0]),
+        0.05,
+        method="LSODA",
+        events=[],
+        rtol=1e-8,
+        atol=1e-10,
+        max_step=5e-4,
+    )
+    assert got.status == -1
+    assert "no progress" in got.message
