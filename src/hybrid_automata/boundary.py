@@ -34,10 +34,10 @@ from .expressions import Atom, Expression
 from .model import FloatArray
 from .runtime import CompiledExpression, CompiledLocation, Scope
 
-__all__ = ["AtomScales", "BoundaryError", "PointView", "surface_key"]
+__all__ = ["SLOPE_STEP", "AtomScales", "BoundaryError", "PointView", "surface_key"]
 
 #: Relative probe step of the one-sided finite difference that gives an atom's slope.
-_SLOPE_STEP = 1e-5
+SLOPE_STEP = 1e-5
 
 #: Relative time resolution: crossings closer than this to the current instant are at it.
 _TIME_RESOLUTION = 1e-12
@@ -181,6 +181,12 @@ class PointView:
     def on_boundary(self, atom: Atom) -> bool:
         return abs(self.value(atom)) <= self.band(atom)
 
+    def flow(self) -> FloatArray:
+        """The tangent here: the given one, else the location's flow (evaluated once)."""
+        if self._dy is None:
+            self._dy = self._rhs(self.loc, self.t, self.y)
+        return self._dy
+
     def slope(self, atom: Atom) -> float:
         """``ds/dt`` along the location's flow (one-sided finite difference)."""
         key = atom.s.text
@@ -188,7 +194,7 @@ class PointView:
         if d is None:
             if self._dy is None:
                 self._dy = self._rhs(self.loc, self.t, self.y)
-            h = _SLOPE_STEP * max(1.0, abs(self.t))
+            h = SLOPE_STEP * max(1.0, abs(self.t))
             try:
                 s_h = float(self.loc.atom_value(atom, self.t + h, self.y + h * self._dy))
             except (ArithmeticError, ValueError, TypeError, HybridAutomatonError):

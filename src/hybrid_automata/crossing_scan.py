@@ -63,13 +63,11 @@ def first_hidden_crossing(
         return None  # the caller's finiteness checks report it
     best: tuple[float, SegmentEvent] | None = None
     for ev in events:
-        g = ev.on_grid(grid, states)
+        # The stopping event's own root is the last sample: its values before it suffice.
+        g = ev.on_grid(grid, states, len(grid) - 1 if ev is stopped_by else None)
         if not np.all(np.isfinite(g)):
             continue
-        last = len(grid) - 2 if ev is stopped_by else len(grid)
         for i in _sign_changes(g, ev.direction):
-            if i >= last:
-                break
             lo, hi = float(grid[i]), float(grid[i + 1])
             if best is not None and lo >= best[0]:
                 break

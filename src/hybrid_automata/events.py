@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from .boundary import BoundaryError, PointView
+from .boundary import SLOPE_STEP, BoundaryError, PointView
 from .errors import HybridAutomatonError
 from .expressions import And, Atom, Condition
 from .runtime import CompiledLocation
@@ -79,6 +79,7 @@ class SlotValues:
         self._columns = [loc.atom_slot(a) for a in self.atoms]
         self._probe = probe
         self._cap = _BAND_CAP * event_tol
+        self._event_tol = event_tol
         self._resting_kinds = [a.kind in ("ge", "gt") for a in self.atoms]
         self._near = [self._cap] * len(self.atoms)
         self._last_t: float | None = None
@@ -113,21 +114,58 @@ class SlotValues:
 
     def _rest(self, t: float, y: np.ndarray, raw: list[float]) -> list[float]:
         """``psi`` from ``raw`` at one point. An atom's band is computed only when ``|s|`` is
-        within ``_NEAR`` times the last band computed for it (or within the cap before any)."""
+        within ``_NEAR`` times the last band computed for it (or within the cap before any).
+
+        Bands come from the location's compiled scale vector and slopes from one evaluation
+        of all atoms a probe step ahead along the tangent (the solution's, or the flow's),
+        as :class:`~hybrid_automata.boundary.PointView` computes them; a ``PointView`` is
+        built only when the compiled scales are not available."""
         psi = raw
+        scales: list[float] | None = None
         view: PointView | None = None
+        ahead: list[float] | None = None
+        h = 0.0
         for i, s in enumerate(raw):
             if not self._resting_kinds[i] or abs(s) > self._near[i]:
                 continue
-            if view is None:
-                view = self._probe(t, y, self._tangent(t))
-                psi = list(raw)
             a = self.atoms[i]
-            band = view.band(a)
+            if scales is None and view is None:
+                psi = list(raw)
+                scales = self._loc.functions.scale_list(t, y)
+                if scales is None:
+                    view = self._probe(t, y, self._tangent(t))
+            if scales is not None:
+                band = self._event_tol * (1.0 + scales[self._columns[i]])
+            else:
+                assert view is not None
+                band = view.band(a)
             self._near[i] = min(_NEAR * band, self._cap)
-            if abs(s) <= band and view.moving(a) == 0:
+            if abs(s) > band:
+                continue
+            if scales is not None:
+                if ahead is None:
+                    ahead, h = self._ahead(t, y)
+                d = (ahead[self._columns[i]] - s) / h if ahead else 0.0
+                resting = not math.isfinite(d) or abs(d) <= band  # as PointView.moving() == 0
+            else:
+                assert view is not None
+                resting = view.moving(a) == 0
+            if resting:
                 psi[i] = s + band if a.kind == "ge" else s - band
         return psi
+
+    def _ahead(self, t: float, y: np.ndarray) -> tuple[list[float], float]:
+        """All atom values one probe step ``h`` ahead along the tangent, and ``h`` (an empty
+        list when they cannot be evaluated there: the slope then counts as zero)."""
+        dy = self._tangent(t)
+        if dy is None:
+            dy = self._probe(t, y, None).flow()
+        h = SLOPE_STEP * max(1.0, abs(t))
+        try:
+            row = self._loc.functions.atom_list(t + h, y + h * dy)
+        except (HybridAutomatonError, ArithmeticError, ValueError, TypeError):
+            return [], h
+        return list(row), h
 
     def _compute(self, t: float, y: np.ndarray) -> None:
         key = y.tobytes()
@@ -296,7 +334,7 @@ class SegmentEvent:
     role: str
     direction: float
     scalar: Callable[[float, np.ndarray], float]
-    grid: Callable[[np.ndarray, np.ndarray], np.ndarray] | None
+    grid: Callable[[np.ndarray, np.ndarray, int], np.ndarray] | None
     what: str
     band0: float = 0.0
     offset: float = 0.0
@@ -311,13 +349,15 @@ class SegmentEvent:
             return -self.direction
         return self.scalar(t, y) + self.offset
 
-    def on_grid(self, ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
-        """``g`` at every grid point (``ys`` of shape (n_vars, n_points))."""
+    def on_grid(self, ts: np.ndarray, ys: np.ndarray, upto: int | None = None) -> np.ndarray:
+        """``g`` at the grid points (``ys`` of shape (n_vars, n_points)), the first ``upto``
+        of them when given."""
+        n = len(ts) if upto is None else upto
         if self.grid is None:
-            return np.array([self(float(t), ys[:, i]) for i, t in enumerate(ts)])
-        g = self.grid(ts, ys) + self.offset
+            return np.array([self(float(ts[i]), ys[:, i]) for i in range(n)])
+        g = self.grid(ts, ys, n) + self.offset
         if self.direction and self.gate > -math.inf:
-            g = np.where(ts < self.gate, -self.direction, g)
+            g = np.where(ts[:n] < self.gate, -self.direction, g)
         return g
 
     def as_solver_event(self) -> Callable[[float, np.ndarray], float]:

@@ -20,7 +20,8 @@ __all__ = ["TIME_RESOLUTION", "segment_events"]
 TIME_RESOLUTION = 1e-12
 
 Scalar = Callable[[float, FloatArray], float]
-Grid = Callable[[np.ndarray, np.ndarray], np.ndarray]
+#: ``(ts, ys, n)``: the values at the first ``n`` grid points.
+Grid = Callable[[np.ndarray, np.ndarray, int], np.ndarray]
 
 
 def _condition_band(cond: Condition, view: PointView) -> float:
@@ -35,8 +36,8 @@ def _scalar(rob: Robustness, slots: SlotValues) -> Scalar:
 
 
 def _grid(rob: Robustness, slots: SlotValues) -> Grid:
-    def g(ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
-        return rob.grid(slots.grid(ts, ys))
+    def g(ts: np.ndarray, ys: np.ndarray, n: int) -> np.ndarray:
+        return rob.grid(slots.grid(ts, ys))[:n]
 
     return g
 
@@ -49,8 +50,8 @@ def _raw(slots: SlotValues, i: int) -> Scalar:
 
 
 def _raw_grid(slots: SlotValues, i: int) -> Grid:
-    def g(ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
-        return slots.raw_grid(ts, ys)[i]
+    def g(ts: np.ndarray, ys: np.ndarray, n: int) -> np.ndarray:
+        return slots.raw_grid(ts, ys)[i, :n]
 
     return g
 
@@ -69,11 +70,11 @@ def _guarded(rob: Robustness, slots: SlotValues, term: Scalar) -> Scalar:
 def _guarded_grid(rob: Robustness, slots: SlotValues, term: Scalar) -> Grid:
     """The grid version of :func:`_guarded`: the target term only where the guard holds."""
 
-    def g(ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
+    def g(ts: np.ndarray, ys: np.ndarray, n: int) -> np.ndarray:
         if rob.constant is not None:
-            values = np.full(ts.shape, float(rob.constant))
+            values = np.full(n, float(rob.constant))
         else:
-            values = rob.grid(slots.grid(ts, ys))
+            values = rob.grid(slots.grid(ts, ys))[:n]
         for j in np.flatnonzero(values >= 0):
             values[j] = min(values[j], term(float(ts[j]), np.ascontiguousarray(ys[:, j])))
         return values

@@ -34,6 +34,7 @@ simulations; it is there for comparison.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 import time as _time
@@ -103,6 +104,7 @@ class _Runner:
         self._memo_loc: CompiledLocation | None = None
         self._memo_y = b""
         self._memo_dy = np.empty(0)
+        self._n_rhs = 0
 
     def _rhs(self, loc: CompiledLocation, t: float, y: FloatArray) -> FloatArray:
         """The flow of ``loc`` at ``(t, y)``, counted, with typed failures. The last point is
@@ -111,9 +113,8 @@ class _Runner:
         key = y.tobytes()
         if t == self._memo_t and loc is self._memo_loc and key == self._memo_y:
             return self._memo_dy.copy()
-        self.stats["rhs_evaluations"] += 1
-        n = self.stats["rhs_evaluations"]
-        if self.progress is not None and n % _PROGRESS_EVERY == 0 and t > self._progress_t:
+        self._n_rhs += 1
+        if self.progress is not None and self._n_rhs % _PROGRESS_EVERY == 0 and t > self._progress_t:
             self._progress_t = t
             self.progress(t)
         try:
@@ -134,7 +135,7 @@ class _Runner:
                 t,
                 f"location {loc.name!r}: flow returned shape {dy.shape}, expected {y.shape}",
             )
-        if not np.all(np.isfinite(dy)):
+        if not math.isfinite(dy.dot(dy)) and not np.isfinite(dy).all():  # dot: cheap, may overflow
             bad = [v for v, d in zip(self.m.variables, dy, strict=True) if not math.isfinite(d)]
             raise RunStop(
                 "non_finite",
@@ -208,7 +209,7 @@ class _Runner:
         """Flow from ``(t, y)`` until the first event or ``t_end``; append the segment."""
         events = segment_events(self.discrete, loc, t, y, self.stalled)
         max_step = loc.location.max_step or self.default_max_step
-        fun = lambda tt, yy: self._rhs(loc, tt, yy)  # noqa: E731
+        fun = functools.partial(self._rhs, loc)
         fns = [ev.as_solver_event() for ev in events]
         self.stats["solver_calls"] += 1
         t_bound = self._next_breakpoint(t, y)
@@ -424,6 +425,7 @@ class _Runner:
                 stop.cause, stop.t, self.segments[-1].location if self.segments else loc_name, stop.message
             )
         assert termination is not None
+        self.stats["rhs_evaluations"] = self._n_rhs
         self.stats["wall_time_s"] = _time.perf_counter() - started
         self.stats["jumps"] = len(self.jumps)
         return Trajectory(
