@@ -19,6 +19,7 @@ import numpy as np
 import scipy.optimize
 
 from .events import SegmentEvent
+from .stepping import point_evaluator
 
 __all__ = ["first_hidden_crossing"]
 
@@ -52,13 +53,10 @@ def first_hidden_crossing(
     """
     if not events or sol.sol is None or len(sol.t) < 2:
         return None
-    ts = np.asarray(sol.t, dtype=float)
-    steps = [(a, b) for a, b in itertools.pairwise(ts) if b > a]
-    if not steps:
+    sampled = sample_steps(sol, dense_checks)
+    if sampled is None:
         return None
-    k = dense_checks
-    grid = np.unique(np.concatenate([np.linspace(a, b, k + 1) for a, b in steps]))
-    states = np.asarray(sol.sol(grid), dtype=float)
+    grid, states = sampled
     if not np.all(np.isfinite(states)):
         return None  # the caller's finiteness checks report it
     best: tuple[float, SegmentEvent] | None = None
@@ -82,12 +80,51 @@ def first_hidden_crossing(
     return best
 
 
+def sample_steps(sol: Any, k: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """``k + 1`` equally spaced samples of every step (shared end points once): the times
+    (n,) and the states (n_vars, n). RK23/RK45 steps are evaluated together in one array
+    expression (the interpolant's formula, ``y_old + h Q [x, x^2, ...]``); other methods
+    through the dense output."""
+    ts = np.asarray(sol.t, dtype=float)
+    a, b = ts[:-1], ts[1:]
+    if len(a) == 0 or not np.all(b > a):
+        steps = [(lo, hi) for lo, hi in itertools.pairwise(ts) if hi > lo]
+        if not steps:
+            return None
+        grid = np.unique(np.concatenate([np.linspace(lo, hi, k + 1) for lo, hi in steps]))
+        return grid, np.asarray(sol.sol(grid), dtype=float)
+    frac = np.linspace(0.0, 1.0, k + 1)
+    times = a[:, None] + (b - a)[:, None] * frac[None, :]
+    times[:, -1] = b  # exact step ends
+    interps = sol.sol.interpolants
+    if len(interps) == len(a) and all(type(i).__name__ == "RkDenseOutput" for i in interps):
+        Q = np.stack([i.Q for i in interps])  # (m, n_vars, order + 1)
+        h = np.array([i.h for i in interps])
+        y_old = np.stack([i.y_old for i in interps])  # (m, n_vars)
+        x = (times - a[:, None]) / h[:, None]  # (m, k + 1)
+        powers = np.cumprod(np.repeat(x[:, :, None], Q.shape[2], axis=2), axis=2)  # (m, k+1, order+1)
+        states = y_old[:, :, None] + h[:, None, None] * np.einsum("mvo,mjo->mvj", Q, powers)
+        states[:, :, 0] = y_old
+        grid = np.concatenate([times[:, :-1].ravel(), b[-1:]])
+        flat = np.concatenate(
+            [states[:, :, :-1].transpose(1, 0, 2).reshape(len(y_old[0]), -1), states[-1, :, -1:]], axis=1
+        )
+        return grid, flat
+    grid = np.concatenate([times[:, :-1].ravel(), b[-1:]])
+    return grid, np.asarray(sol.sol(grid), dtype=float)
+
+
 def _locate(ev: SegmentEvent, sol: Any, lo: float, hi: float) -> float | None:
     """Brent's method on the dense output; the endpoint nearest zero when the per-point
     values (which may differ from the vectorised ones in the last bits) show no sign change."""
 
+    dense = sol.sol
+    mid = 0.5 * (lo + hi)  # [lo, hi] lies within one solver step
+    i = min(max(int(np.searchsorted(dense.ts, mid, side="right")) - 1, 0), len(dense.interpolants) - 1)
+    at = point_evaluator(dense.interpolants[i])
+
     def g(tt: float) -> float:
-        return ev(tt, np.asarray(sol.sol(tt), dtype=float))
+        return ev(tt, np.asarray(at(tt), dtype=float))
 
     f_lo, f_hi = g(lo), g(hi)
     if not (math.isfinite(f_lo) and math.isfinite(f_hi)):

@@ -241,9 +241,14 @@ class Robustness:
 
     node: Node
     surfaces: list[int] = field(default_factory=list)
+    _compiled: Callable[[Sequence[float]], float] | None = field(default=None, repr=False, compare=False)
 
     def scalar(self, v: Sequence[float]) -> float:
-        return _eval_scalar(self.node, v)
+        """``rho`` at one point from its slot values (the tree compiled to one expression)."""
+        fn = self._compiled
+        if fn is None:
+            fn = self._compiled = _compile_scalar(self.node)
+        return fn(v)
 
     def grid(self, v: np.ndarray) -> np.ndarray:
         """``rho`` over a grid: ``v`` has shape (n_slots, n_points)."""
@@ -288,6 +293,38 @@ def build_robustness(cond: Condition, slots: SlotValues, view: PointView) -> Rob
 
     node = build(cond)
     return Robustness(node, sorted(set(surfaces)))
+
+
+def _source(node: Node) -> str:
+    tag = node[0]
+    if tag == "slot":
+        return f"v[{int(node[1])}]"
+    if tag in ("min", "max"):
+        kids = [_source(k) for k in node[1]]
+        return kids[0] if len(kids) == 1 else f"{tag}({', '.join(kids)})"
+    if tag == "band":
+        return f"({float(node[2])!r} - abs(v[{int(node[1])}]))"
+    if tag == "absm":
+        return f"(abs(v[{int(node[1])}]) - {float(node[2])!r})"
+    return repr(float(node[1]))
+
+
+def _compile_scalar(node: Node) -> Callable[[Sequence[float]], float]:
+    """The tree as one Python expression over the slot values ``v`` (built from slot
+    indices and float literals only; the same value as :func:`_eval_scalar`)."""
+    source = _source(node)
+    fn = _COMPILED.get(source)
+    if fn is None:
+        namespace = {"inf": math.inf, "nan": math.nan, "abs": abs, "min": min, "max": max}
+        fn = eval(f"lambda v: {source}", namespace)
+        if len(_COMPILED) >= 4096:
+            _COMPILED.clear()
+        _COMPILED[source] = fn
+    return fn
+
+
+#: Compiled robustness expressions by source (trees repeat from segment to segment).
+_COMPILED: dict[str, Callable[[Sequence[float]], float]] = {}
 
 
 def _eval_scalar(node: Node, v: Sequence[float]) -> float:

@@ -210,7 +210,6 @@ class _Runner:
         events = segment_events(self.discrete, loc, t, y, self.stalled)
         max_step = loc.location.max_step or self.default_max_step
         fun = functools.partial(self._rhs, loc)
-        fns = [ev.as_solver_event() for ev in events]
         self.stats["solver_calls"] += 1
         t_bound = self._next_breakpoint(t, y)
         if self.opt.record != "dense":  # bounded memory: at most ~_CHUNK_STEPS steps a call
@@ -224,7 +223,7 @@ class _Runner:
                 y,
                 t_bound,
                 method=self.opt.method,
-                events=fns,
+                events=events,
                 rtol=self.opt.rtol,
                 atol=self.opt.atol,
                 max_step=max_step,

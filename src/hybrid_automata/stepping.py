@@ -143,8 +143,8 @@ def integrate_flow(
     if first_step is not None:
         kwargs["first_step"] = first_step
     solver = SOLVERS[method](fun, t0, y0, t_bound, **kwargs)
-    directions = np.array([float(getattr(ev, "direction", 0.0)) for ev in events])
-    g = np.array([ev(t0, y0) for ev in events], dtype=float) if len(events) else np.empty(0)
+    directions = [float(getattr(ev, "direction", 0.0)) for ev in events]
+    g = [float(ev(t0, y0)) for ev in events]
     ts: list[float] = [t0]
     ys: list[FloatArray] = [np.asarray(y0, dtype=float)]
     interpolants: list[Any] = []
@@ -173,15 +173,15 @@ def integrate_flow(
             interpolants.append(interp)
             if len(events):
                 _CONTEXT.interpolant = interp
-                g_new = np.array([ev(t, y) for ev in events], dtype=float)
+                g_new = [float(ev(t, y)) for ev in events]
                 active = _active(g, g_new, directions)
-                if active.size:
-                    roots = np.array([_root(events[k], interp, t_old, t) for k in active])
-                    order = np.argsort(roots, kind="stable")
-                    fired = [int(k) for k in active[order]]
+                if active:
+                    roots = [_root(events[k], interp, t_old, t) for k in active]
+                    order = sorted(range(len(active)), key=roots.__getitem__)  # stable
+                    fired = [active[k] for k in order]
                     status = 1
-                    t = float(roots[order[0]])
-                    y = interp(t)
+                    t = roots[order[0]]
+                    y = point_evaluator(interp)(t)
                 g = g_new
             if len(ts) > 1 and ts[-1] == t:
                 interpolants.pop()
@@ -201,15 +201,39 @@ def integrate_flow(
     return FlowResult(t_arr, np.vstack(ys).T, sol, -1 if status is None else status, message, fired)
 
 
-def _active(g: FloatArray, g_new: FloatArray, direction: FloatArray) -> np.ndarray:
-    """Events whose function changed sign in their direction (``solve_ivp``'s rule)."""
-    up = (g <= 0) & (g_new >= 0)
-    down = (g >= 0) & (g_new <= 0)
-    mask = (up & (direction > 0)) | (down & (direction < 0)) | ((up | down) & (direction == 0))
-    return np.nonzero(mask)[0]
+def _active(g: list[float], g_new: list[float], directions: list[float]) -> list[int]:
+    """Events whose function changed sign in their direction (``solve_ivp``'s rule, which
+    counts a value of zero on either side)."""
+    out = []
+    for k, (a, b, d) in enumerate(zip(g, g_new, directions, strict=True)):
+        up = a <= 0 <= b
+        down = a >= 0 >= b
+        if (up and d > 0) or (down and d < 0) or ((up or down) and d == 0):
+            out.append(k)
+    return out
 
 
 def _root(event: Any, interp: Any, t_old: float, t: float) -> float:
-    return float(
-        scipy.optimize.brentq(lambda tt: event(tt, interp(tt)), t_old, t, xtol=4 * _EPS, rtol=4 * _EPS)
-    )
+    at = point_evaluator(interp)
+    return float(scipy.optimize.brentq(lambda tt: event(tt, at(tt)), t_old, t, xtol=4 * _EPS, rtol=4 * _EPS))
+
+
+def point_evaluator(interp: Any) -> Callable[[float], FloatArray]:
+    """``interp(t)`` at one time, without the generic array handling of SciPy's
+    ``DenseOutput.__call__``: for RK23/RK45 the same operations in the same order (so the
+    same bits), other interpolants as they are."""
+    if type(interp).__name__ != "RkDenseOutput":
+        return interp
+    Q, h, t_old, y_old = interp.Q, interp.h, interp.t_old, interp.y_old
+    k = Q.shape[1]
+
+    def at(t: float) -> FloatArray:
+        x = (t - t_old) / h
+        p = [x] * k
+        for i in range(1, k):
+            p[i] = p[i - 1] * x
+        y: FloatArray = h * np.dot(Q, np.array(p))
+        y += y_old
+        return y
+
+    return at
