@@ -135,6 +135,8 @@ class PointView:
         self._band: dict[str, float] = {}
         self._slope: dict[str, float] = {}
         self._scale_row: list[float] | None = None
+        self._ahead_row: list[float] | None = None
+        self._row: list[float] | None = None
 
     # -- raw quantities -------------------------------------------------------------------
     def _slot(self, atom: Atom) -> int | None:
@@ -148,7 +150,13 @@ class PointView:
         s = self._s.get(key)
         if s is None:
             try:
-                s = float(self.loc.atom_value(atom, self.t, self.y, self.scope))
+                slot = self._slot(atom)
+                if slot is not None:  # the location's atoms: one row for all of them
+                    if self._row is None:
+                        self._row = list(self.loc.functions.atom_list(self.t, self.y))
+                    s = float(self._row[slot])
+                else:
+                    s = float(self.loc.atom_value(atom, self.t, self.y, self.scope))
             except HybridAutomatonError as exc:  # the runtime's message names the expression and point
                 raise BoundaryError(str(exc)) from None
             except (ArithmeticError, ValueError, TypeError) as exc:
@@ -192,13 +200,21 @@ class PointView:
         key = atom.s.text
         d = self._slope.get(key)
         if d is None:
-            if self._dy is None:
-                self._dy = self._rhs(self.loc, self.t, self.y)
+            dy = self.flow()
             h = SLOPE_STEP * max(1.0, abs(self.t))
-            try:
-                s_h = float(self.loc.atom_value(atom, self.t + h, self.y + h * self._dy))
-            except (ArithmeticError, ValueError, TypeError, HybridAutomatonError):
-                s_h = math.nan
+            slot = self._slot(atom)
+            if slot is not None and self._ahead_row is None:
+                try:  # all atoms one probe step ahead, in one call
+                    self._ahead_row = list(self.loc.functions.atom_list(self.t + h, self.y + h * dy))
+                except (ArithmeticError, ValueError, TypeError, HybridAutomatonError):
+                    self._ahead_row = []  # some atom is undefined there: ask them one by one
+            if slot is not None and self._ahead_row:
+                s_h = self._ahead_row[slot]
+            else:
+                try:
+                    s_h = float(self.loc.atom_value(atom, self.t + h, self.y + h * dy))
+                except (ArithmeticError, ValueError, TypeError, HybridAutomatonError):
+                    s_h = math.nan
             d = (s_h - self.value(atom)) / h
             if not math.isfinite(d):
                 d = 0.0

@@ -57,13 +57,13 @@ def first_hidden_crossing(
     if sampled is None:
         return None
     grid, states = sampled
-    if not np.all(np.isfinite(states)):
+    if not np.isfinite(states).all():
         return None  # the caller's finiteness checks report it
     best: tuple[float, SegmentEvent] | None = None
     for ev in events:
         # The stopping event's own root is the last sample: its values before it suffice.
         g = ev.on_grid(grid, states, len(grid) - 1 if ev is stopped_by else None)
-        if not np.all(np.isfinite(g)):
+        if not np.isfinite(g).all():
             continue
         for i in _sign_changes(g, ev.direction):
             lo, hi = float(grid[i]), float(grid[i + 1])
@@ -87,7 +87,7 @@ def sample_steps(sol: Any, k: int) -> tuple[np.ndarray, np.ndarray] | None:
     through the dense output."""
     ts = np.asarray(sol.t, dtype=float)
     a, b = ts[:-1], ts[1:]
-    if len(a) == 0 or not np.all(b > a):
+    if len(a) == 0 or not (b > a).all():
         steps = [(lo, hi) for lo, hi in itertools.pairwise(ts) if hi > lo]
         if not steps:
             return None
@@ -104,7 +104,9 @@ def sample_steps(sol: Any, k: int) -> tuple[np.ndarray, np.ndarray] | None:
         x = (times - a[:, None]) / h[:, None]  # (m, k + 1)
         powers = np.cumprod(np.repeat(x[:, :, None], Q.shape[2], axis=2), axis=2)  # (m, k+1, order+1)
         states = y_old[:, :, None] + h[:, None, None] * np.einsum("mvo,mjo->mvj", Q, powers)
-        states[:, :, 0] = y_old
+        ends = np.asarray(sol.y, dtype=float)
+        states[:, :, 0] = ends[:, :-1].T  # the solver's own points, bit for bit (the event
+        states[:, :, -1] = ends[:, 1:].T  # functions were evaluated there already)
         grid = np.concatenate([times[:, :-1].ravel(), b[-1:]])
         flat = np.concatenate(
             [states[:, :, :-1].transpose(1, 0, 2).reshape(len(y_old[0]), -1), states[-1, :, -1:]], axis=1

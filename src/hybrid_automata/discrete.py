@@ -106,7 +106,7 @@ class DiscretePhase:
             raise RunStop(
                 "non_finite", t, f"edge {idx} ({edge.source} -> {edge.target}): reset is undefined: {exc}"
             ) from None
-        if not np.all(np.isfinite(y_new)):
+        if not np.isfinite(y_new).all():
             raise RunStop(
                 "non_finite", t, f"edge {idx} ({edge.source} -> {edge.target}): reset gave a non-finite state"
             )

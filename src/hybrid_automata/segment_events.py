@@ -104,8 +104,17 @@ def target_term(phase: DiscretePhase, idx: int, t: float, y: FloatArray) -> tupl
     if trob.constant is not None:
         return None
 
+    recent: dict[tuple[float, bytes], float] = {}
+
     def term(tt: float, yy: FloatArray) -> float:
-        return trob.scalar(tslots.at(tt, phase.reset(idx, tt, yy)))
+        key = (tt, yy.tobytes())
+        value = recent.get(key)
+        if value is None:
+            value = trob.scalar(tslots.at(tt, phase.reset(idx, tt, yy)))
+            if len(recent) >= 8:
+                del recent[next(iter(recent))]
+            recent[key] = value
+        return value
 
     return term, _condition_band(target.invariant, tview)
 

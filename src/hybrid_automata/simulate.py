@@ -415,7 +415,7 @@ class _Runner:
                     self.stalled += 1
                 if self.stalled > _MAX_STALLS:
                     raise RunStop("solver_failure", t, self._stall_message(loc_name, t))
-                if not np.all(np.isfinite(y)):
+                if not np.isfinite(y).all():
                     raise RunStop("non_finite", t, f"location {loc_name!r}: state not finite at t={t:.12g}")
                 if self.progress is not None:
                     self.progress(t)
