@@ -103,7 +103,7 @@ def sample_steps(sol: Any, k: int) -> tuple[np.ndarray, np.ndarray] | None:
         y_old = np.stack([i.y_old for i in interps])  # (m, n_vars)
         x = (times - a[:, None]) / h[:, None]  # (m, k + 1)
         powers = np.cumprod(np.repeat(x[:, :, None], Q.shape[2], axis=2), axis=2)  # (m, k+1, order+1)
-        states = y_old[:, :, None] + h[:, None, None] * np.einsum("mvo,mjo->mvj", Q, powers)
+        states = y_old[:, :, None] + h[:, None, None] * np.matmul(Q, powers.transpose(0, 2, 1))
         ends = np.asarray(sol.y, dtype=float)
         states[:, :, 0] = ends[:, :-1].T  # the solver's own points, bit for bit (the event
         states[:, :, -1] = ends[:, 1:].T  # functions were evaluated there already)

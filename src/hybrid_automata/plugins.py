@@ -15,6 +15,7 @@ Two entry-point groups extend the framework without editing it:
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from importlib.metadata import EntryPoint, entry_points
@@ -73,8 +74,15 @@ class SpecPlugin(Protocol):
         ...
 
 
+@functools.cache
+def _entry_points(name: str) -> tuple[EntryPoint, ...]:
+    return tuple(sorted(entry_points(group=name), key=lambda ep: ep.name))
+
+
 def _group(name: str) -> list[EntryPoint]:
-    return sorted(entry_points(group=name), key=lambda ep: ep.name)
+    """The entry points of group ``name``, sorted (read once per process: the package
+    metadata scan costs milliseconds, and campaigns load a spec per example)."""
+    return list(_entry_points(name))
 
 
 def command_entry_points() -> list[EntryPoint]:

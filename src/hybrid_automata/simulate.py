@@ -71,14 +71,23 @@ _PROGRESS_EVERY = 512
 
 class _Runner:
     def __init__(
-        self, automaton: HybridAutomaton, options: SimulationOptions, progress: Callable[[float], None] | None
+        self,
+        automaton: HybridAutomaton,
+        options: SimulationOptions,
+        progress: Callable[[float], None] | None,
+        compiled: CompiledAutomaton | None = None,
     ) -> None:
         self.m = automaton
         self.opt = options
         # Hook for networks: an automaton that composes its locations on the fly supplies its
         # own compiled form (locations built on first access, see hybrid_automata.network).
         compile_lazily = getattr(automaton, "compile_for_simulation", None)
-        self.ca: CompiledAutomaton = compile_lazily() if compile_lazily else CompiledAutomaton(automaton)
+        if compile_lazily:
+            self.ca: CompiledAutomaton = compile_lazily()
+        elif compiled is not None and compiled.automaton is automaton:
+            self.ca = compiled
+        else:
+            self.ca = CompiledAutomaton(automaton)
         self.progress = progress
         self.segments: list[Segment] = []
         self.jumps: list[Jump] = []
@@ -443,12 +452,15 @@ def simulate(
     options: SimulationOptions | None = None,
     *,
     progress: Callable[[float], None] | None = None,
+    compiled: CompiledAutomaton | None = None,
     **overrides: Any,
 ) -> Trajectory:
     """Simulate ``automaton`` from its initial condition and return the :class:`Trajectory`.
 
     ``overrides`` replace fields of ``options`` (e.g. ``simulate(m, t_end=5, rtol=1e-10)``).
-    ``progress(t)`` is called after each flow segment.
+    ``progress(t)`` is called after each flow segment. ``compiled``, a
+    :class:`~hybrid_automata.runtime.CompiledAutomaton` of this same ``automaton`` object, is
+    reused instead of compiling again (a campaign evaluates signals with it afterwards).
 
     >>> from hybrid_automata.model import HybridAutomaton, location_from_text
     >>> m = HybridAutomaton("decay", ("x",), (location_from_text("a", {"x": "-x"}),), (), "a", {"x": 1.0})
@@ -458,4 +470,4 @@ def simulate(
     opt = options or SimulationOptions()
     if overrides:
         opt = opt.with_changes(**overrides)
-    return _Runner(automaton, opt, progress).run()
+    return _Runner(automaton, opt, progress, compiled).run()

@@ -21,6 +21,7 @@ from hybrid_automata.model import HybridAutomaton
 from hybrid_automata.plugins import PluginContext
 
 from .avoidance import CaseStudy, build_automaton
+from .cache import DeterminantCache
 from .config import AvoidanceSpec
 from .kinematics import end_effector_pose
 from .spec import _pydantic_problems, robot_document_from_data
@@ -105,7 +106,8 @@ def case_study_from_data(
     if problems:
         return None, problems
     initial_secondary = document.initial_secondary or tuple(states[avoid.locations[0]].secondary)
-    by_set = {frozenset(s.secondary): str(s.type) for s in classify(chain, initial_secondary)}
+    sets = classify(chain, initial_secondary, cache=DeterminantCache(disk=False))  # memo per process
+    by_set = {frozenset(s.secondary): str(s.type) for s in sets}
     types = {name: by_set.get(frozenset(st.secondary), "unknown") for name, st in states.items()}
     posture = tuple(float(v) for v in chain.initial_posture)
     xi0 = end_effector_pose(chain, chain.initial_posture)

@@ -56,7 +56,7 @@ from ..simulate import SimulationOptions
 from .limits import MAX_SPEC_CHARS
 from .overrides import apply_overrides
 from .schema import SimulationSpec, SpecDocument, allowed_keys
-from .yaml_source import Path, SourceMap, format_path, load_yaml
+from .yaml_source import Path, SourceMap, format_path, load_yaml, plain
 
 __all__ = ["LoadedSpec", "build_automaton", "build_options", "load_spec", "validation_messages"]
 
@@ -582,6 +582,23 @@ def _validate_document(
     return doc, broken
 
 
+#: Parsed spec texts (``(filename, text)`` -> plain data and source map): a campaign loads
+#: the same file once per example with different overrides.
+_PARSED: dict[tuple[str, str], tuple[Any, SourceMap]] = {}
+
+
+def _parsed(text: str, filename: str) -> tuple[Any, SourceMap]:
+    """``load_yaml(text, filename)``, memoised; the data is handed out as a fresh copy."""
+    key = (filename, text)
+    hit = _PARSED.get(key)
+    if hit is None:
+        hit = load_yaml(text, filename)
+        if len(_PARSED) >= 16:
+            del _PARSED[next(iter(_PARSED))]
+        _PARSED[key] = hit
+    return plain(hit[0]), hit[1]
+
+
 def load_spec(
     path: str | os.PathLike[str],
     overrides: Mapping[str, Any] | None = None,
@@ -608,7 +625,7 @@ def load_spec(
         raise SpecError([f"{filename}: cannot read spec: not UTF-8 text ({exc.reason})"]) from None
     if len(text) > MAX_SPEC_CHARS:
         raise SpecError([f"{filename}:1:1: spec file too large (more than {MAX_SPEC_CHARS} characters)"])
-    raw, source = load_yaml(text, filename)
+    raw, source = _parsed(text, filename)
     if not isinstance(raw, dict):
         raise SpecError([f"{filename}:1:1: (top level): expected a mapping of spec sections, got "
                          f"{type(raw).__name__ if raw is not None else 'an empty document'}"])

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import multiprocessing
+import threading
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
@@ -251,6 +252,15 @@ def merge_results(
     return verdicts
 
 
+def _worker_context() -> Any:
+    """``fork`` where it is safe (POSIX, this process has a single thread): the workers
+    start with everything this process has imported and loaded, which is most of a short
+    campaign's cost under ``spawn``. Otherwise ``spawn`` (the units are spawn-safe)."""
+    if "fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1:
+        return multiprocessing.get_context("fork")
+    return multiprocessing.get_context("spawn")
+
+
 def run_campaign(
     plan: Plan,
     *,
@@ -287,8 +297,7 @@ def run_campaign(
         for k, unit in enumerate(units):
             results[k] = run_unit(unit, tick)
     else:
-        ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=min(jobs, len(units)), mp_context=ctx) as pool:
+        with ProcessPoolExecutor(max_workers=min(jobs, len(units)), mp_context=_worker_context()) as pool:
             futures: dict[Future[list[SearchResult]], int] = {
                 pool.submit(run_unit, u): k for k, u in enumerate(units)
             }

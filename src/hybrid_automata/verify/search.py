@@ -157,8 +157,8 @@ def run_example(builder: Builder, values: Values, constants: Mapping[str, str | 
     try:
         automaton, options = builder.build(values)
         ca = CompiledAutomaton(automaton)
+        traj = simulate(automaton, options, compiled=ca)  # first: the same run as `hybrid simulate`
         consts = evaluate_constants(constants or {}, automaton, ca, options.t0)
-        traj = simulate(automaton, options)
         run = Run(automaton, ca, traj, consts, None, options.t0, RunSignals(traj, ca))
     except HybridAutomatonError as exc:
         run = Run(automaton, None, None, {}, f"{type(exc).__name__}: {exc}")
