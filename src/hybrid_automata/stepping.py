@@ -94,8 +94,12 @@ def interpolant_tangent(interp: Any, t: float) -> FloatArray:
     if kind == "RkDenseOutput":  # RK23, RK45: y = y_old + h Q [x, x^2, ...], x = (t - t_old) / h
         Q = interp.Q
         x = (t - interp.t_old) / interp.h
-        powers = np.arange(1, Q.shape[1] + 1, dtype=float)
-        return np.asarray(Q @ (powers * x ** (powers - 1)), dtype=float)
+        coefficients = [1.0] * Q.shape[1]  # d/dx x^k = k x^(k-1)
+        xk = 1.0
+        for k in range(1, Q.shape[1]):
+            xk *= x
+            coefficients[k] = (k + 1) * xk
+        return np.asarray(np.dot(Q, np.array(coefficients)), dtype=float)
     if kind == "Dop853DenseOutput":  # DOP853: nested Horner form in x and 1 - x
         F = interp.F
         x = (t - interp.t_old) / interp.h
