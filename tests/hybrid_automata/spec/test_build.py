@@ -462,3 +462,22 @@ def test_unknown_top_level_key_does_not_hide_other_errors(tmp_path: Path) -> Non
         "inputs, labels, locations, name, network, parameters, plugin, signals, simulation, variables, "
         "verify",
     ]
+
+
+def test_a_spec_parsed_once_is_handed_out_fresh_for_each_load(tmp_path: Path) -> None:
+    """load_spec memoises the parsed text; overrides of one load never leak into the next,
+    and an edited file is parsed again."""
+    from hybrid_automata.spec import load_spec
+
+    spec = tmp_path / "ball.yaml"
+    spec.write_text(
+        "name: ball\nparameters: {g: 9.81}\nvariables: [x, v]\n"
+        "locations:\n  fall:\n    flow: {x: v, v: -g}\n    invariant: x >= 0\n"
+        "initial: {location: fall, state: {x: 1.0, v: 0.0}}\n"
+    )
+    first = load_spec(spec, overrides={"g": "1.5", "x": "3"})
+    second = load_spec(spec)
+    assert first.automaton.parameters["g"] == 1.5 and first.automaton.initial_state["x"] == 3.0
+    assert second.automaton.parameters["g"] == 9.81 and second.automaton.initial_state["x"] == 1.0
+    spec.write_text(spec.read_text().replace("g: 9.81", "g: 3.0"))
+    assert load_spec(spec).automaton.parameters["g"] == 3.0
