@@ -41,18 +41,22 @@ def test_event_time_and_points_equal_solve_ivp(method: str, direction: float) ->
     np.testing.assert_array_equal(got.sol(mid), ref.sol(mid))
 
 
-def test_reaches_t_bound_without_events() -> None:
-    got = integrate_flow(
-        _oscillator,
+def _flow(fun, t_end: float, method: str, events=(), max_step: float = np.inf, y0=(1.0, 0.0)):  # type: ignore[no-untyped-def]
+    return integrate_flow(
+        fun,
         0.0,
-        np.array([1.0, 0.0]),
-        2.0,
-        method="RK45",
-        events=[],
+        np.array(y0),
+        t_end,
+        method=method,
+        events=list(events),
         rtol=1e-8,
         atol=1e-10,
-        max_step=np.inf,
+        max_step=max_step,
     )
+
+
+def test_reaches_t_bound_without_events() -> None:
+    got = _flow(_oscillator, 2.0, "RK45")
     assert got.status == 0 and got.t[-1] == 2.0 and got.fired == []
 
 
@@ -77,17 +81,7 @@ def test_current_tangent_exists_only_inside_a_step() -> None:
         return float(y[0] + 2.0)  # never crosses
 
     g.direction = 0.0  # type: ignore[attr-defined]
-    integrate_flow(
-        _oscillator,
-        0.0,
-        np.array([1.0, 0.0]),
-        1.0,
-        method="DOP853",
-        events=[g],
-        rtol=1e-8,
-        atol=1e-10,
-        max_step=0.5,
-    )
+    _flow(_oscillator, 1.0, "DOP853", events=[g], max_step=0.5)
     assert seen[0] is None  # the start: no step yet
     assert all(s is not None for s in seen[1:]) and len(seen) > 1
     assert current_tangent(0.5) is None  # after the segment
@@ -97,16 +91,6 @@ def test_a_solver_that_makes_no_progress_fails_instead_of_looping() -> None:
     def blowup(t: float, y: np.ndarray) -> np.ndarray:
         return np.array([0.0, 1e300])
 
-    got = integrate_flow(
-        blowup,
-        0.0,
-        np.array([8.0, 3.0]),
-        0.05,
-        method="LSODA",
-        events=[],
-        rtol=1e-8,
-        atol=1e-10,
-        max_step=5e-4,
-    )
+    got = _flow(blowup, 0.05, "LSODA", max_step=5e-4, y0=(8.0, 3.0))
     assert got.status == -1
     assert "no progress" in got.message
