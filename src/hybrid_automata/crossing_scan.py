@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 import scipy.optimize
 
+from .dense_output import rk_stack
 from .events import SegmentEvent
 from .stepping import point_evaluator
 
@@ -96,11 +97,9 @@ def sample_steps(sol: Any, k: int) -> tuple[np.ndarray, np.ndarray] | None:
     frac = np.linspace(0.0, 1.0, k + 1)
     times = a[:, None] + (b - a)[:, None] * frac[None, :]
     times[:, -1] = b  # exact step ends
-    interps = sol.sol.interpolants
-    if len(interps) == len(a) and all(type(i).__name__ == "RkDenseOutput" for i in interps):
-        Q = np.stack([i.Q for i in interps])  # (m, n_vars, order + 1)
-        h = np.array([i.h for i in interps])
-        y_old = np.stack([i.y_old for i in interps])  # (m, n_vars)
+    stack = rk_stack(sol.sol)
+    if stack is not None and len(stack[1]) == len(a):
+        _, h, Q, y_old = stack
         x = (times - a[:, None]) / h[:, None]  # (m, k + 1)
         powers = np.cumprod(np.repeat(x[:, :, None], Q.shape[2], axis=2), axis=2)  # (m, k+1, order+1)
         states = y_old[:, :, None] + h[:, None, None] * np.matmul(Q, powers.transpose(0, 2, 1))
@@ -108,8 +107,9 @@ def sample_steps(sol: Any, k: int) -> tuple[np.ndarray, np.ndarray] | None:
         states[:, :, 0] = ends[:, :-1].T  # the solver's own points, bit for bit (the event
         states[:, :, -1] = ends[:, 1:].T  # functions were evaluated there already)
         grid = np.concatenate([times[:, :-1].ravel(), b[-1:]])
+        n_vars = y_old.shape[1]
         flat = np.concatenate(
-            [states[:, :, :-1].transpose(1, 0, 2).reshape(len(y_old[0]), -1), states[-1, :, -1:]], axis=1
+            [states[:, :, :-1].transpose(1, 0, 2).reshape(n_vars, -1), states[-1, :, -1:]], axis=1
         )
         return grid, flat
     grid = np.concatenate([times[:, :-1].ravel(), b[-1:]])

@@ -9,7 +9,40 @@ import numpy as np
 
 from .model import FloatArray
 
-__all__ = ["PiecewiseDense", "dense_bytes"]
+__all__ = ["PiecewiseDense", "dense_bytes", "rk_stack", "solution_values"]
+
+
+def rk_stack(sol: Any) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None:
+    """``(t_old, h, Q, y_old)`` of an ``OdeSolution`` whose pieces are all RK23/RK45
+    interpolants (``y = y_old + h Q [x, x^2, ...]``, ``x = (t - t_old) / h``), stacked over
+    the steps (shapes (m,), (m,), (m, n_vars, order + 1), (m, n_vars)); ``None`` for other
+    interpolants. Not kept: a recorded trajectory's memory stays that of its interpolants."""
+    interps = getattr(sol, "interpolants", None)
+    if not interps or not all(type(i).__name__ == "RkDenseOutput" for i in interps):
+        return None
+    return (
+        np.array([i.t_old for i in interps]),
+        np.array([i.h for i in interps]),
+        np.stack([i.Q for i in interps]),
+        np.stack([i.y_old for i in interps]),
+    )
+
+
+def solution_values(sol: Any, ts: FloatArray) -> FloatArray:
+    """``sol(ts)`` of an ``OdeSolution``, shape (n_vars, len(ts)): RK23/RK45 steps evaluated
+    together in one array expression (same step choice as ``OdeSolution``; values equal to
+    its own up to rounding), other methods through ``sol`` itself."""
+    stack = rk_stack(sol)
+    ts = np.asarray(ts, dtype=float)
+    if stack is None or not getattr(sol, "ascending", True):
+        return np.asarray(sol(ts), dtype=float)
+    t_old, h, Q, y_old = stack
+    seg = np.searchsorted(sol.ts, ts, side=sol.side) - 1
+    seg = np.clip(seg, 0, len(h) - 1)
+    x = (ts - t_old[seg]) / h[seg]
+    powers = np.cumprod(np.repeat(x[:, None], Q.shape[2], axis=1), axis=1)  # (n, order + 1)
+    values = y_old[seg] + h[seg, None] * np.einsum("nvo,no->nv", Q[seg], powers)
+    return np.ascontiguousarray(values.T)
 
 
 class PiecewiseDense:
@@ -30,13 +63,18 @@ class PiecewiseDense:
             return np.asarray(self._pieces[i](t), dtype=float)
         ts = np.asarray(t, dtype=float)
         which = np.maximum(np.searchsorted(self._starts, ts, side="left") - 1, 0)
-        parts = {int(i): np.asarray(self._pieces[int(i)](ts[which == i]), dtype=float)
-                 for i in np.unique(which)}
+        parts = {int(i): _values(self._pieces[int(i)], ts[which == i]) for i in np.unique(which)}
         first = next(iter(parts.values()))
         out = np.empty((first.shape[0], ts.size))
         for i, values in parts.items():
             out[:, which == i] = values
         return out
+
+
+def _values(piece: Any, ts: FloatArray) -> FloatArray:
+    if hasattr(piece, "interpolants"):
+        return solution_values(piece, ts)
+    return np.asarray(piece(ts), dtype=float)
 
 
 def dense_bytes(dense: Any) -> int:

@@ -136,13 +136,13 @@ def _dense_many(dense: Any, tt: FloatArray) -> Any:
     return values if values.ndim == 2 and values.shape[1] == len(tt) else None
 
 
-_LAMBDAS: dict[str, tuple[tuple[str, ...], Any]] = {}
+_LAMBDAS: dict[Any, tuple[tuple[str, ...], Any]] = {}
 
 
 def compiled(expr: Expression) -> tuple[tuple[str, ...], Any]:
     """``(argument names, numpy function)`` of ``expr`` with nothing substituted (parameters
     and constants are arguments too), lambdified once per process and expression."""
-    key = str(expr.sym)
+    key = expr.sym  # sympy caches its hash: no printing per lookup
     hit = _LAMBDAS.get(key)
     if hit is None:
         hit = expr.compile({})

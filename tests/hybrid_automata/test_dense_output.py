@@ -1,0 +1,53 @@
+"""Vectorised evaluation of dense output against SciPy's own."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hybrid_automata.dense_output import PiecewiseDense, rk_stack, solution_values
+from hybrid_automata.stepping import integrate_flow
+
+
+def _oscillator(t: float, y: np.ndarray) -> np.ndarray:
+    return np.array([y[1], -y[0]])
+
+
+@pytest.mark.parametrize("method", ["RK23", "RK45", "DOP853", "Radau"])
+def test_solution_values_equal_the_solutions_own(method: str) -> None:
+    run = integrate_flow(
+        _oscillator,
+        0.0,
+        np.array([1.0, 0.0]),
+        5.0,
+        method=method,
+        events=[],
+        rtol=1e-9,
+        atol=1e-11,
+        max_step=0.5,
+    )
+    ts = np.concatenate([np.linspace(0.0, 5.0, 301), run.t])  # step ends included
+    np.testing.assert_allclose(solution_values(run.sol, ts), run.sol(ts), rtol=0, atol=1e-14)
+    assert (rk_stack(run.sol) is not None) == (method in ("RK23", "RK45"))
+
+
+def test_piecewise_dense_picks_each_piece() -> None:
+    first = integrate_flow(
+        _oscillator,
+        0.0,
+        np.array([1.0, 0.0]),
+        1.0,
+        method="RK45",
+        events=[],
+        rtol=1e-9,
+        atol=1e-11,
+        max_step=0.3,
+    )
+    second = integrate_flow(
+        _oscillator, 1.0, first.y[:, -1], 2.0, method="RK45", events=[], rtol=1e-9, atol=1e-11, max_step=0.3
+    )
+    dense = PiecewiseDense(0.0, first.sol)
+    dense.append(1.0, second.sol)
+    ts = np.linspace(0.0, 2.0, 41)
+    np.testing.assert_allclose(dense(ts)[0], np.cos(ts), atol=1e-8)
+    assert dense(0.5).shape == (2,)
