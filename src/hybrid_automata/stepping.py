@@ -180,11 +180,8 @@ def integrate_flow(
                 g_new = [float(ev(t, y)) for ev in events]
                 active = _active(g, g_new, directions)
                 if active:
-                    roots = [_root(events[k], interp, t_old, t) for k in active]
-                    order = sorted(range(len(active)), key=roots.__getitem__)  # stable
-                    fired = [active[k] for k in order]
+                    t, fired = _earliest_root(events, active, g, directions, interp, t_old, t)
                     status = 1
-                    t = roots[order[0]]
                     y = point_evaluator(interp)(t)
                 g = g_new
             if len(ts) > 1 and ts[-1] == t:
@@ -215,6 +212,37 @@ def _active(g: list[float], g_new: list[float], directions: list[float]) -> list
         if (up and d > 0) or (down and d < 0) or ((up or down) and d == 0):
             out.append(k)
     return out
+
+
+def _earliest_root(
+    events: Sequence[Any],
+    active: list[int],
+    g_old: list[float],
+    directions: list[float],
+    interp: Any,
+    t_old: float,
+    t: float,
+) -> tuple[float, list[int]]:
+    """The earliest root among the ``active`` events of a step, and the events whose roots
+    lie at it or before it, in the order of their roots (ties in event order).
+
+    The first active event's root is found on the whole step; each further event is first
+    evaluated at the earliest root so far and root-found (on the shorter bracket) only when
+    it has already changed sign there. An event that crosses at the same instant as another
+    (a guard and the invariant boundary it shares) costs one evaluation instead of a search.
+    """
+    at = point_evaluator(interp)
+    best = _root(events[active[0]], interp, t_old, t)
+    found: list[tuple[float, int]] = [(best, active[0])]
+    for k in active[1:]:
+        value = float(events[k](best, at(best)))
+        if not _active([g_old[k]], [value], [directions[k]]):
+            continue  # no sign change before the earliest root: this one is later
+        root = _root(events[k], interp, t_old, best)
+        found.append((root, k))
+        best = min(best, root)
+    found.sort(key=lambda rk: rk[0])  # stable: ties keep event order
+    return best, [k for r, k in found if r <= best]
 
 
 def _root(event: Any, interp: Any, t_old: float, t: float) -> float:
