@@ -17,6 +17,7 @@ Time runs forward (``t_bound >= t0``).
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -70,8 +71,9 @@ class FlowResult:
     fired: list[int] = field(default_factory=list)
 
 
-class _Context:
-    """The interpolant of the step the solver is in (for :func:`current_tangent`)."""
+class _Context(threading.local):
+    """The interpolant of the step the solver is in (for :func:`current_tangent`), per
+    thread: simulations in threads (a Dask worker's) do not see each other's steps."""
 
     interpolant: Any = None
 
@@ -156,6 +158,7 @@ def integrate_flow(
     message = ""
     fired: list[int] = []
     idle = 0
+    outer = _CONTEXT.interpolant  # a flow that itself simulates gets its own steps back
     try:
         while status is None:
             message = solver.step() or ""
@@ -190,7 +193,7 @@ def integrate_flow(
                 ts.append(t)
                 ys.append(y)
     finally:
-        _CONTEXT.interpolant = None
+        _CONTEXT.interpolant = outer
     if status == 0:
         message = "The solver successfully reached the end of the integration interval."
     elif status == 1:

@@ -94,3 +94,38 @@ def test_a_solver_that_makes_no_progress_fails_instead_of_looping() -> None:
     got = _flow(blowup, 0.05, "LSODA", max_step=5e-4, y0=(8.0, 3.0))
     assert got.status == -1
     assert "no progress" in got.message
+
+
+def test_each_thread_sees_only_its_own_step() -> None:
+    """Thread a stops inside its first step until thread b is inside its own: a shared
+    context would then hand a the tangent of b's solution (or none)."""
+    import threading
+
+    a_inside, b_inside = threading.Event(), threading.Event()
+    checks: dict[str, list[bool]] = {"a": [], "b": []}
+
+    def event(name: str):  # type: ignore[no-untyped-def]
+        def g(t: float, y: np.ndarray) -> float:
+            if current_tangent(t) is not None and not checks[name]:
+                if name == "a":
+                    a_inside.set()
+                    b_inside.wait(5.0)
+                else:
+                    a_inside.wait(5.0)
+                    b_inside.set()
+                dy = current_tangent(t)
+                checks[name].append(dy is not None and bool(np.allclose(dy, _oscillator(t, y), atol=1e-4)))
+            return float(y[0] + 20.0)
+
+        g.direction = 0.0  # type: ignore[attr-defined]
+        return g
+
+    def run(name: str, amplitude: float) -> None:
+        _flow(_oscillator, 3.0, "RK45", events=[event(name)], max_step=0.05, y0=(amplitude, 0.0))
+
+    threads = [threading.Thread(target=run, args=("a", 1.0)), threading.Thread(target=run, args=("b", -7.0))]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    assert checks == {"a": [True], "b": [True]}

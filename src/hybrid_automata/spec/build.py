@@ -594,7 +594,7 @@ def _parsed(text: str, filename: str) -> tuple[Any, SourceMap]:
     if hit is None:
         hit = load_yaml(text, filename)
         if len(_PARSED) >= 16:
-            del _PARSED[next(iter(_PARSED))]
+            _PARSED.clear()  # (safe against other threads loading specs meanwhile)
         _PARSED[key] = hit
     return plain(hit[0]), hit[1]
 
