@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import multiprocessing
+import sys
 import threading
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
@@ -253,10 +254,11 @@ def merge_results(
 
 
 def _worker_context() -> Any:
-    """``fork`` where it is safe (POSIX, this process has a single thread): the workers
-    start with everything this process has imported and loaded, which is most of a short
-    campaign's cost under ``spawn``. Otherwise ``spawn`` (the units are spawn-safe)."""
-    if "fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1:
+    """``fork`` where it is safe (Linux, and this process runs a single Python thread): the
+    workers start with everything this process has imported and loaded, which is most of a
+    short campaign's cost under ``spawn``. Otherwise ``spawn`` (the units are spawn-safe;
+    macOS's system libraries do not survive ``fork``)."""
+    if sys.platform.startswith("linux") and threading.active_count() == 1:
         return multiprocessing.get_context("fork")
     return multiprocessing.get_context("spawn")
 

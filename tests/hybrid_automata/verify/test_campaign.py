@@ -38,12 +38,12 @@ def test_jobs_2_gives_the_verdicts_of_jobs_1(mixed_spec: Path) -> None:
 
 
 def test_workers_are_forked_only_from_a_single_threaded_process() -> None:
-    import multiprocessing
+    import sys
     import threading
 
     from hybrid_automata.verify.campaign import _worker_context
 
-    if "fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1:
+    if sys.platform.startswith("linux") and threading.active_count() == 1:
         assert _worker_context().get_start_method() == "fork"
     stop = threading.Event()
     helper = threading.Thread(target=stop.wait)
