@@ -10,11 +10,11 @@ import numpy as np
 
 from .boundary import AtomScales, PointView, surface_key
 from .errors import HybridAutomatonError
-from .events import SlotValues
 from .expressions import condition_atoms, evaluate_condition
 from .model import Edge, FloatArray, HybridAutomaton
 from .options import SimulationOptions
 from .runtime import CompiledAutomaton, CompiledLocation
+from .slot_values import SlotValues
 
 __all__ = ["DiscretePhase", "RunStop"]
 

@@ -35,7 +35,6 @@ simulations; it is there for comparison.
 from __future__ import annotations
 
 import functools
-import itertools
 import math
 import time as _time
 from collections.abc import Callable
@@ -45,16 +44,17 @@ import numpy as np
 
 from .boundary import BoundaryError
 from .crossing_scan import first_hidden_crossing
-from .dense_output import PiecewiseDense, dense_bytes
 from .discrete import DiscretePhase, RunStop
 from .errors import HybridAutomatonError
 from .euler import euler_segment
 from .model import FloatArray, HybridAutomaton
 from .options import SOLVE_IVP_METHODS, SimulationOptions
+from .recording import TrajectoryRecorder
 from .runtime import CompiledAutomaton, CompiledLocation
 from .segment_events import TIME_RESOLUTION, segment_events
 from .stepping import integrate_flow
 from .trajectory import Jump, Segment, Termination, Trajectory
+from .zeno import zeno_burst, zeno_limit
 
 __all__ = ["SOLVE_IVP_METHODS", "SimulationOptions", "simulate"]
 
@@ -89,14 +89,15 @@ class _Runner:
         else:
             self.ca = CompiledAutomaton(automaton)
         self.progress = progress
-        self.segments: list[Segment] = []
-        self.jumps: list[Jump] = []
         self.stats: dict[str, float] = {
             "segments": 0,
             "rhs_evaluations": 0,
             "solver_calls": 0,
             "missed_crossings_recovered": 0,
         }
+        self.recorder = TrajectoryRecorder(automaton, options, self.stats)
+        self.segments: list[Segment] = self.recorder.segments
+        self.jumps: list[Jump] = self.recorder.jumps
         span = options.t_end - options.t0
         self.default_max_step = (
             options.max_step if options.max_step is not None else (span / 100 if span > 0 else math.inf)
@@ -105,8 +106,6 @@ class _Runner:
         #: Flow segments in a row that ended without advancing time.
         self.stalled = 0
         self._last_stop = ""
-        self._bytes = 0
-        self._max_bytes = options.max_memory_mb * 2**20
         self._chunk_span = span / 1000 if span > 0 else math.inf
         self._progress_t = options.t0
         self._memo_t: float | None = None
@@ -154,56 +153,11 @@ class _Runner:
         self._memo_t, self._memo_loc, self._memo_y, self._memo_dy = t, loc, key, dy
         return dy
 
-    # -- discrete phase -------------------------------------------------------------------
-    def _record_jump(self, idx: int, t: float, y: FloatArray, y_new: FloatArray) -> str:
-        edge = self.m.edges[idx]
-        self.jumps.append(
-            Jump(
-                t=t,
-                j=len(self.jumps) + 1,
-                source=edge.source,
-                target=edge.target,
-                label=edge.label,
-                edge=idx,
-                state_before=self.m.state_dict(y),
-                state_after=self.m.state_dict(y_new),
-            )
-        )
-        self._count_bytes(64 * (2 * len(y) + 8))
-        return edge.target
-
     def _zeno(self) -> str | None:
-        n = self.opt.zeno_jumps
-        if len(self.jumps) >= n:
-            span = self.jumps[-1].t - self.jumps[-n].t
-            if span <= self.opt.zeno_window:
-                return (
-                    f"{n} jumps within {span:.3g} time units (zeno_window={self.opt.zeno_window:g}); "
-                    f"the run accumulates jumps near t={self.jumps[-1].t:.12g}"
-                )
-        return None
+        return zeno_burst(self.jumps, self.opt)
 
     def _zeno_limit(self, t: float) -> str | None:
-        """At a blocked point: whether it is the accumulation point of the jumps before it.
-
-        The last inter-jump gaps (at least three) shrink geometrically and the predicted
-        remaining time ``gap * r / (1 - r)`` (ratio ``r`` of the last two gaps) is within
-        ``zeno_window``: the run is Zeno and cannot be continued past that point.
-        """
-        times = [jp.t for jp in self.jumps[-6:]]
-        gaps = [b - a for a, b in itertools.pairwise(times)]
-        if len(gaps) < 3 or t - times[-1] > self.opt.zeno_window or gaps[-2] <= 0:
-            return None
-        if not all(b < a for a, b in itertools.pairwise(gaps)):
-            return None
-        r = gaps[-1] / gaps[-2]
-        if not 0 <= r < 1 or gaps[-1] * r / (1 - r) > self.opt.zeno_window:
-            return None
-        limit = times[-1] + gaps[-1] * r / (1 - r)
-        return (
-            f"jumps accumulate at t={limit:.12g} (gaps shrinking by a factor {r:.3g}); the run cannot "
-            f"be continued past this Zeno point ({len(self.jumps)} jumps)"
-        )
+        return zeno_limit(self.jumps, self.opt, t)
 
     # -- continuous phase -----------------------------------------------------------------
     def _next_breakpoint(self, t: float, y: FloatArray) -> float:
@@ -239,7 +193,7 @@ class _Runner:
                 first_step=self.opt.first_step,
             )
             if sol.status == -1:
-                self._append(j, loc.name, sol.t, sol.y.T, sol.sol)
+                self.recorder.append(j, loc.name, sol.t, sol.y.T, sol.sol)
                 t_fail, y_fail = float(sol.t[-1]), np.array(sol.y[:, -1], dtype=float)
                 blowup = self._blowup(loc, t_fail, y_fail)
                 if blowup is not None:
@@ -269,7 +223,7 @@ class _Runner:
             keep = ts < t_stop
             ts = np.append(ts[keep], t_stop)
             ys = np.vstack([ys[keep], y_stop])
-        self._append(j, loc.name, ts, ys, sol.sol)
+        self.recorder.append(j, loc.name, ts, ys, sol.sol)
         return t_stop, y_stop
 
     def _blowup(self, loc: CompiledLocation, t: float, y: FloatArray) -> str | None:
@@ -289,57 +243,6 @@ class _Runner:
             )
         return None
 
-    def _count_bytes(self, n: int) -> None:
-        self._bytes += n
-        if self._bytes > self._max_bytes:
-            raise RunStop(
-                "memory_limit",
-                self.segments[-1].t_end if self.segments else self.opt.t0,
-                f"the recorded trajectory passed max_memory_mb={self.opt.max_memory_mb:g} "
-                "(raise simulation.max_memory_mb, shorten t_end, or record less)",
-            )
-
-    def _append(self, j: int, location: str, ts: FloatArray, ys: FloatArray, dense: Any) -> None:
-        """Record a piece of segment ``j``, thinned as ``record`` asks (``dense``: every solver
-        point and the dense output; ``samples``: the points only; ``jumps``: the end points)."""
-        self.stats["segments"] += 1
-        ts = np.asarray(ts, dtype=float)
-        ys = np.asarray(ys, dtype=float).reshape(len(ts), -1)
-        record = self.opt.record
-        if record != "dense":
-            dense = None
-        if record == "jumps" and len(ts) > 2:
-            ts, ys = ts[[0, -1]], ys[[0, -1]]
-        self._count_bytes(ts.nbytes + ys.nbytes + dense_bytes(dense))
-        if self.segments and self.segments[-1].j == j:
-            prev = self.segments[-1]
-            was_point = len(prev.ts) == 1
-            if record == "jumps":
-                prev.ts = np.array([prev.ts[0], ts[-1]])
-                prev.ys = np.vstack([prev.ys[0], ys[-1]])
-            else:
-                prev.ts = np.concatenate([prev.ts, ts[1:]])
-                prev.ys = np.vstack([prev.ys, ys[1:]])
-            if was_point:
-                prev.dense = None if dense is None else PiecewiseDense(prev.t_end, dense)
-            elif isinstance(prev.dense, PiecewiseDense) and dense is not None:
-                prev.dense.append(prev.t_end, dense)
-            else:
-                prev.dense = None
-            prev.t_end = float(ts[-1])
-            return
-        self.segments.append(
-            Segment(
-                j=j,
-                location=location,
-                t_start=float(ts[0]),
-                t_end=float(ts[-1]),
-                ts=ts,
-                ys=ys,
-                dense=None if dense is None else PiecewiseDense(float(ts[0]), dense),
-            )
-        )
-
     # -- main loop ------------------------------------------------------------------------
     def _stall_message(self, loc_name: str, t: float) -> str:
         what = self._last_stop or "an event"
@@ -356,7 +259,7 @@ class _Runner:
         loc_name = m.initial_location
         started = _time.perf_counter()
         termination: Termination | None = None
-        self._append(0, loc_name, np.array([t]), y.reshape(1, -1), None)
+        self.recorder.append(0, loc_name, np.array([t]), y.reshape(1, -1), None)
         try:
             while True:
                 loc = self.ca.locations[loc_name]
@@ -373,9 +276,9 @@ class _Runner:
                         )
                         break
                     idx, y_new = enabled
-                    loc_name = self._record_jump(idx, t, y, y_new)
+                    loc_name = self.recorder.jump(idx, t, y, y_new)
                     y = y_new
-                    self._append(len(self.jumps), loc_name, np.array([t]), y.reshape(1, -1), None)
+                    self.recorder.append(len(self.jumps), loc_name, np.array([t]), y.reshape(1, -1), None)
                     zeno = self._zeno()
                     if zeno is not None:
                         termination = Termination("zeno", t, loc_name, zeno)
@@ -412,9 +315,9 @@ class _Runner:
                         t, y, ts, ys = euler_segment(loc, t, y, self.opt, self._rhs, self.discrete)
                     except RunStop as stop:
                         if stop.points is not None:
-                            self._append(j, loc.name, *stop.points, None)
+                            self.recorder.append(j, loc.name, *stop.points, None)
                         raise
-                    self._append(j, loc.name, ts, ys, None)
+                    self.recorder.append(j, loc.name, ts, ys, None)
                 else:
                     t, y = self._integrate(loc, t, y, j)
                 if t - t_before > TIME_RESOLUTION * max(1.0, abs(t)):

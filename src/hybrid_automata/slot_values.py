@@ -1,0 +1,205 @@
+"""Resting-aware values of a location's atoms at a point or over a grid (the inputs of the
+event functions of :mod:`hybrid_automata.events`)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+
+from .boundary import SLOPE_STEP, BoundaryError, PointView
+from .errors import HybridAutomatonError
+from .expressions import Atom
+from .runtime import CompiledLocation
+from .stepping import current_tangent, solution_tangent
+
+__all__ = ["SlotValues"]
+
+
+class SlotValues:
+    """Distinct signed functions of a location's atoms, evaluated together at a point.
+
+    ``slot(atom)`` gives an atom's index. ``at(t, y)`` returns the *resting-aware* values
+    ``psi``: ``psi = s`` except for a ``>=``/``>`` atom that rests on its boundary
+    (``|s| <= band`` and ``|ds/dt| <= band``), where ``psi = s + band`` (``>=``: true while it
+    rests) or ``s - band`` (``>``: false while it rests). Moving atoms keep their exact
+    crossings; resting ones cannot flicker around zero. ``raw(t, y)`` gives the plain ``s``.
+
+    The raw values come from the location's compiled atom vector (``CompiledLocation.
+    atom_values``, one call for all atoms, memoised on the last point); a
+    :class:`~hybrid_automata.boundary.PointView` (``probe``) is built only at points where
+    some atom is close enough to zero for its band to matter.
+
+    While ``following`` is set (the runner sets it for the flowing location), a slope is taken
+    along the computed solution: the tangent of the solver's current step
+    (:func:`~hybrid_automata.stepping.current_tangent`), or of ``trajectory`` (a finished
+    segment's dense output, for the scan) when that is set; no flow evaluation is needed.
+    """
+
+    def __init__(
+        self,
+        loc: CompiledLocation,
+        atoms: Sequence[Atom],
+        probe: Callable[[float, np.ndarray, np.ndarray | None], PointView],
+        event_tol: float,
+    ) -> None:
+        self.atoms: list[Atom] = []
+        self._index: dict[str, int] = {}
+        for atom in atoms:
+            if atom.s.text not in self._index:
+                self._index[atom.s.text] = len(self.atoms)
+                self.atoms.append(atom)
+        self._loc = loc
+        self._columns = [loc.atom_slot(a) for a in self.atoms]
+        self._probe = probe
+        self._cap = _BAND_CAP * event_tol
+        self._event_tol = event_tol
+        self._resting_kinds = [a.kind in ("ge", "gt") for a in self.atoms]
+        self._near = [self._cap] * len(self.atoms)
+        self._last_t: float | None = None
+        self._last_y: bytes = b""
+        self._last: list[float] = []
+        self._last_raw: list[float] = []
+        #: psi at the last few points computed one at a time (the scan's grid shares the
+        #: segment's start and its end with the solver's own evaluations).
+        self._recent: dict[tuple[float, bytes], list[float]] = {}
+        self._grid_key: tuple[np.ndarray | None, np.ndarray | None] = (None, None)
+        self._grid_raw = np.empty((0, 0))
+        self._grid_psi: np.ndarray | None = None
+        self.following = False
+        self.trajectory: Any = None
+
+    def _tangent(self, t: float) -> np.ndarray | None:
+        if not self.following:
+            return None
+        if self.trajectory is not None:
+            return solution_tangent(self.trajectory, t)
+        return current_tangent(t)
+
+    def slot(self, atom: Atom) -> int:
+        return self._index[atom.s.text]
+
+    def _values(self, t: float, y: np.ndarray) -> list[float]:
+        try:
+            row = self._loc.functions.atom_list(t, y)
+        except (HybridAutomatonError, ArithmeticError, ValueError, TypeError) as exc:
+            raise BoundaryError(f"location {self._loc.name!r}: {exc}") from None
+        return [row[c] for c in self._columns]
+
+    def _rest(self, t: float, y: np.ndarray, raw: list[float]) -> list[float]:
+        """``psi`` from ``raw`` at one point. An atom's band is computed only when ``|s|`` is
+        within ``_NEAR`` times the last band computed for it (or within the cap before any).
+
+        Bands come from the location's compiled scale vector and slopes from one evaluation
+        of all atoms a probe step ahead along the tangent (the solution's, or the flow's),
+        as :class:`~hybrid_automata.boundary.PointView` computes them; a ``PointView`` is
+        built only when the compiled scales are not available."""
+        psi = raw
+        scales: list[float] | None = None
+        view: PointView | None = None
+        ahead: list[float] | None = None
+        h = 0.0
+        for i, s in enumerate(raw):
+            if not self._resting_kinds[i] or abs(s) > self._near[i]:
+                continue
+            a = self.atoms[i]
+            if scales is None and view is None:
+                psi = list(raw)
+                scales = self._loc.functions.scale_list(t, y)
+                if scales is None:
+                    view = self._probe(t, y, self._tangent(t))
+            if scales is not None:
+                band = self._event_tol * (1.0 + scales[self._columns[i]])
+            else:
+                assert view is not None
+                band = view.band(a)
+            self._near[i] = min(_NEAR * band, self._cap)
+            if abs(s) > band:
+                continue
+            if scales is not None:
+                if ahead is None:
+                    ahead, h = self._ahead(t, y)
+                d = (ahead[self._columns[i]] - s) / h if ahead else 0.0
+                resting = not math.isfinite(d) or abs(d) <= band  # as PointView.moving() == 0
+            else:
+                assert view is not None
+                resting = view.moving(a) == 0
+            if resting:
+                psi[i] = s + band if a.kind == "ge" else s - band
+        return psi
+
+    def _ahead(self, t: float, y: np.ndarray) -> tuple[list[float], float]:
+        """All atom values one probe step ``h`` ahead along the tangent, and ``h`` (an empty
+        list when they cannot be evaluated there: the slope then counts as zero)."""
+        dy = self._tangent(t)
+        if dy is None:
+            dy = self._probe(t, y, None).flow()
+        h = SLOPE_STEP * max(1.0, abs(t))
+        try:
+            row = self._loc.functions.atom_list(t + h, y + h * dy)
+        except (HybridAutomatonError, ArithmeticError, ValueError, TypeError):
+            return [], h
+        return list(row), h
+
+    def _compute(self, t: float, y: np.ndarray) -> None:
+        key = y.tobytes()
+        if t == self._last_t and key == self._last_y:
+            return
+        raw = self._values(t, y)
+        psi = self._rest(t, y, raw)
+        self._last_t, self._last_y, self._last, self._last_raw = t, key, psi, raw
+        if psi is not raw:
+            if len(self._recent) >= _RECENT:
+                del self._recent[next(iter(self._recent))]
+            self._recent[(t, key)] = psi
+
+    def at(self, t: float, y: np.ndarray) -> list[float]:
+        self._compute(t, y)
+        return self._last
+
+    def raw(self, t: float, y: np.ndarray) -> list[float]:
+        self._compute(t, y)
+        return self._last_raw
+
+    def raw_grid(self, ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
+        """Plain ``s`` at every grid point: shape (n_slots, n_points). The scan hands every
+        event the same arrays: the last grid is remembered (by identity), so the atoms are
+        evaluated once per scan, not once per event."""
+        if ts is not self._grid_key[0] or ys is not self._grid_key[1]:
+            try:
+                full = self._loc.atom_values_grid(ts, ys)
+            except (HybridAutomatonError, ArithmeticError, ValueError, TypeError) as exc:
+                raise BoundaryError(f"location {self._loc.name!r}: {exc}") from None
+            self._grid_key = (ts, ys)
+            self._grid_raw = np.asarray(full, dtype=float)[self._columns, :]
+            self._grid_psi = None
+        return self._grid_raw
+
+    def grid(self, ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
+        """``psi`` at every grid point: shape (n_slots, n_points); ``ys`` is (n_vars, n_points).
+        One array call for the raw values; per-point work only where an atom is near zero."""
+        raw = self.raw_grid(ts, ys)
+        if self._grid_psi is not None:
+            return self._grid_psi
+        psi = raw.copy()
+        kinds = np.array(self._resting_kinds)[:, None]
+        near = np.flatnonzero(np.any((np.abs(raw) <= np.array(self._near)[:, None]) & kinds, axis=0))
+        for j in near:
+            y = np.ascontiguousarray(ys[:, j])
+            tj = float(ts[j])
+            known = self._recent.get((tj, y.tobytes()))
+            psi[:, j] = known if known is not None else self._rest(tj, y, [float(v) for v in raw[:, j]])
+        self._grid_psi = psi
+        return psi
+
+
+#: No band is wider than this many ``event_tol`` (a cheap pre-test before a band is computed).
+_BAND_CAP = 1e7
+
+#: How many points :class:`SlotValues` remembers the resting-aware values of.
+_RECENT = 8
+
+#: An atom's band is recomputed when ``|s|`` is within this many of its last band.
+_NEAR = 100.0
