@@ -122,7 +122,7 @@ def _source(node: Node) -> str:
 
 def _compile_scalar(node: Node) -> Callable[[Sequence[float]], float]:
     """The tree as one Python expression over the slot values ``v`` (built from slot
-    indices and float literals only; the same value as :func:`_eval_scalar`)."""
+    indices and float literals only; the same value as :func:`_eval_grid` per column)."""
     source = _source(node)
     fn = _COMPILED.get(source)
     if fn is None:
@@ -136,21 +136,6 @@ def _compile_scalar(node: Node) -> Callable[[Sequence[float]], float]:
 
 #: Compiled robustness expressions by source (trees repeat from segment to segment).
 _COMPILED: dict[str, Callable[[Sequence[float]], float]] = {}
-
-
-def _eval_scalar(node: Node, v: Sequence[float]) -> float:
-    tag = node[0]
-    if tag == "slot":
-        return v[node[1]]
-    if tag == "min":
-        return min(_eval_scalar(k, v) for k in node[1])
-    if tag == "max":
-        return max(_eval_scalar(k, v) for k in node[1])
-    if tag == "band":
-        return node[2] - abs(v[node[1]])
-    if tag == "absm":
-        return abs(v[node[1]]) - node[2]
-    return float(node[1])
 
 
 def _eval_grid(node: Node, v: np.ndarray) -> Any:
@@ -206,14 +191,6 @@ class SegmentEvent:
         g = self.grid(ts, ys, n) + self.offset
         if self.direction and self.gate > -math.inf:
             g = np.where(ts[:n] < self.gate, -self.direction, g)
-        return g
-
-    def as_solver_event(self) -> Callable[[float, np.ndarray], float]:
-        def g(t: float, y: np.ndarray) -> float:
-            return self(t, y)
-
-        g.terminal = True  # type: ignore[attr-defined]
-        g.direction = self.direction  # type: ignore[attr-defined]
         return g
 
 
