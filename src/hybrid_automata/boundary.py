@@ -34,7 +34,7 @@ from .expressions import Atom, Expression
 from .model import FloatArray
 from .runtime import CompiledExpression, CompiledLocation, Scope
 
-__all__ = ["SLOPE_STEP", "AtomScales", "BoundaryError", "PointView", "surface_key"]
+__all__ = ["AtomScales", "BoundaryError", "PointView", "atoms_ahead", "probe_step", "surface_key"]
 
 #: Relative probe step of the one-sided finite difference that gives an atom's slope.
 SLOPE_STEP = 1e-5
@@ -53,6 +53,21 @@ def surface_key(atom: Atom) -> str:
         a, b = str(atom.s.sym), str(-atom.s.sym)
         key = _SURFACE_KEYS[atom.s.text] = a if a <= b else b
     return key
+
+
+def probe_step(t: float) -> float:
+    """The probe step ``h`` of the one-sided finite difference of a slope at time ``t``."""
+    return SLOPE_STEP * max(1.0, abs(t))
+
+
+def atoms_ahead(loc: CompiledLocation, t: float, y: FloatArray, dy: FloatArray) -> list[float]:
+    """All of ``loc``'s atom values one probe step ahead along the tangent ``dy`` (an empty
+    list when some atom cannot be evaluated there)."""
+    h = probe_step(t)
+    try:
+        return list(loc.functions.atom_list(t + h, y + h * dy))
+    except (ArithmeticError, ValueError, TypeError, HybridAutomatonError):
+        return []
 
 
 class AtomScales:
@@ -201,14 +216,11 @@ class PointView:
         d = self._slope.get(key)
         if d is None:
             dy = self.flow()
-            h = SLOPE_STEP * max(1.0, abs(self.t))
+            h = probe_step(self.t)
             slot = self._slot(atom)
-            if slot is not None and self._ahead_row is None:
-                try:  # all atoms one probe step ahead, in one call
-                    self._ahead_row = list(self.loc.functions.atom_list(self.t + h, self.y + h * dy))
-                except (ArithmeticError, ValueError, TypeError, HybridAutomatonError):
-                    self._ahead_row = []  # some atom is undefined there: ask them one by one
-            if slot is not None and self._ahead_row:
+            if slot is not None and self._ahead_row is None:  # all atoms in one call
+                self._ahead_row = atoms_ahead(self.loc, self.t, self.y, dy)
+            if slot is not None and self._ahead_row:  # (empty: some atom is undefined there)
                 s_h = self._ahead_row[slot]
             else:
                 try:

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from .boundary import SLOPE_STEP, BoundaryError, PointView
+from .boundary import BoundaryError, PointView, atoms_ahead, probe_step
 from .errors import HybridAutomatonError
 from .expressions import Atom
 from .runtime import CompiledLocation
@@ -136,12 +136,7 @@ class SlotValues:
         dy = self._tangent(t)
         if dy is None:
             dy = self._probe(t, y, None).flow()
-        h = SLOPE_STEP * max(1.0, abs(t))
-        try:
-            row = self._loc.functions.atom_list(t + h, y + h * dy)
-        except (HybridAutomatonError, ArithmeticError, ValueError, TypeError):
-            return [], h
-        return list(row), h
+        return atoms_ahead(self._loc, t, y, dy), probe_step(t)
 
     def _compute(self, t: float, y: np.ndarray) -> None:
         key = y.tobytes()
