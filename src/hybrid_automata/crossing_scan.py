@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 import scipy.optimize
 
-from .dense_output import solution_values
+from .dense_output import rk_stack
 from .events import SegmentEvent
 from .stepping import point_evaluator
 
@@ -83,9 +83,9 @@ def first_hidden_crossing(
 
 def sample_steps(sol: Any, k: int) -> tuple[np.ndarray, np.ndarray] | None:
     """``k + 1`` equally spaced samples of every step (shared end points once): the times
-    (n,) and the states (n_vars, n), from :func:`~hybrid_automata.dense_output.solution_values`
-    (RK23/RK45 steps in one array expression); at the step points the solver's own states,
-    where the event functions were already evaluated."""
+    (n,) and the states (n_vars, n). RK23/RK45 steps are evaluated together in one array
+    expression (the interpolant's formula, ``y_old + h Q [x, x^2, ...]``); other methods
+    through the dense output."""
     ts = np.asarray(sol.t, dtype=float)
     a, b = ts[:-1], ts[1:]
     if len(a) == 0 or not (b > a).all():
@@ -97,10 +97,23 @@ def sample_steps(sol: Any, k: int) -> tuple[np.ndarray, np.ndarray] | None:
     frac = np.linspace(0.0, 1.0, k + 1)
     times = a[:, None] + (b - a)[:, None] * frac[None, :]
     times[:, -1] = b  # exact step ends
-    grid = np.concatenate([times[:, :-1].ravel(), b[-1:]])  # k samples a step, then the end
-    states = solution_values(sol.sol, grid)
-    states[:, ::k] = np.asarray(sol.y, dtype=float)  # the solver's own points, bit for bit
-    return grid, states
+    stack = rk_stack(sol.sol)
+    if stack is not None and len(stack[1]) == len(a):
+        _, h, Q, y_old = stack
+        x = (times - a[:, None]) / h[:, None]  # (m, k + 1)
+        powers = np.cumprod(np.repeat(x[:, :, None], Q.shape[2], axis=2), axis=2)  # (m, k+1, order+1)
+        states = y_old[:, :, None] + h[:, None, None] * np.matmul(Q, powers.transpose(0, 2, 1))
+        ends = np.asarray(sol.y, dtype=float)
+        states[:, :, 0] = ends[:, :-1].T  # the solver's own points, bit for bit (the event
+        states[:, :, -1] = ends[:, 1:].T  # functions were evaluated there already)
+        grid = np.concatenate([times[:, :-1].ravel(), b[-1:]])
+        n_vars = y_old.shape[1]
+        flat = np.concatenate(
+            [states[:, :, :-1].transpose(1, 0, 2).reshape(n_vars, -1), states[-1, :, -1:]], axis=1
+        )
+        return grid, flat
+    grid = np.concatenate([times[:, :-1].ravel(), b[-1:]])
+    return grid, np.asarray(sol.sol(grid), dtype=float)
 
 
 def _locate(ev: SegmentEvent, sol: Any, lo: float, hi: float) -> float | None:
