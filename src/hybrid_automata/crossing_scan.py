@@ -97,6 +97,8 @@ def sample_steps(sol: Any, k: int) -> tuple[np.ndarray, np.ndarray] | None:
     frac = np.linspace(0.0, 1.0, k + 1)
     times = a[:, None] + (b - a)[:, None] * frac[None, :]
     times[:, -1] = b  # exact step ends
+    # Per step rather than per point (dense_output.solution_values): the samples of a step share
+    # its Q, so one batched product serves them all (gathering Q per point cost 8 % at N = 128).
     stack = rk_stack(sol.sol)
     if stack is not None and len(stack[1]) == len(a):
         _, h, Q, y_old = stack
