@@ -12,6 +12,7 @@ rounding.
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -21,7 +22,7 @@ from sympy.solvers.solveset import NonlinearError
 from .codegen import Output
 from .model import FloatArray
 
-__all__ = ["AFFINE_MIN_VARIABLES", "affine_split"]
+__all__ = ["AFFINE_MIN_VARIABLES", "affine_rows", "affine_split"]
 
 #: Fewest state variables for which an affine flow is evaluated as a matrix product.
 AFFINE_MIN_VARIABLES = 16
@@ -70,3 +71,39 @@ def _split_cached(
     matrix.flags.writeable = False
     rest = [Output(o.label, o.text, -b) for o, b in zip(outputs, B, strict=True)]
     return matrix, rest
+
+
+@functools.lru_cache(maxsize=1024)
+def affine_rows(
+    exprs: tuple[sympy.Expr, ...], variables: tuple[str, ...]
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``(C, e, affine)`` with ``expr_i = C[i] . y + e[i] t + const`` for each ``expr_i`` of
+    ``affine[i]`` (a bool array): the expressions whose only names are the variables and ``t``,
+    with constant (number) coefficients. Other rows of ``C`` and ``e`` are zero. Cached per
+    process (the arrays are read-only)."""
+    allowed = set(variables) | {"t"}
+    C = np.zeros((len(exprs), len(variables)))
+    e = np.zeros(len(exprs))
+    affine = np.zeros(len(exprs), dtype=bool)
+    for i, expr in enumerate(exprs):
+        names = {str(s) for s in expr.free_symbols}
+        if not names <= allowed:
+            continue
+        by_name = {str(s): s for s in expr.free_symbols}
+        symbols = [by_name.get(v, sympy.Symbol(v, real=True)) for v in (*variables, "t")]
+        try:
+            A, _ = sympy.linear_eq_to_matrix([expr], symbols)
+        except (NonlinearError, ValueError, TypeError):
+            continue
+        try:
+            row = [float(a) for a in A.row(0)]  # numbers (pi, sqrt(2) too); names raise
+        except TypeError:
+            continue
+        if not all(math.isfinite(a) for a in row):
+            continue
+        C[i] = row[:-1]
+        e[i] = row[-1]
+        affine[i] = True
+    for array in (C, e, affine):
+        array.flags.writeable = False
+    return C, e, affine

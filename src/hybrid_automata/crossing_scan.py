@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 import scipy.optimize
 
-from .dense_output import rk_stack
+from .dense_output import rk_stack, step_spans
 from .events import SegmentEvent
 from .stepping import point_evaluator
 
@@ -54,19 +54,27 @@ def first_hidden_crossing(
     """
     if not events or sol.sol is None or len(sol.t) < 2:
         return None
-    sampled = sample_steps(sol, dense_checks)
+    steps, events = steps_to_scan(events, sol, stopped_by is not None)
+    if steps is not None and not steps.any():
+        return None
+    sampled = sample_steps(sol, dense_checks, steps)
     if sampled is None:
         return None
     grid, states = sampled
     if not np.isfinite(states).all():
         return None  # the caller's finiteness checks report it
+    # Between two sampled steps that are not adjacent there is no sample interval.
+    gaps = None if steps is None else np.arange(dense_checks, len(grid) - 1, dense_checks + 1)
     best: tuple[float, SegmentEvent] | None = None
     for ev in events:
         # The stopping event's own root is the last sample: its values before it suffice.
         g = ev.on_grid(grid, states, len(grid) - 1 if ev is stopped_by else None)
         if not np.isfinite(g).all():
             continue
-        for i in _sign_changes(g, ev.direction):
+        changes = _sign_changes(g, ev.direction)
+        if gaps is not None and len(changes):
+            changes = np.setdiff1d(changes, gaps, assume_unique=True)
+        for i in changes:
             lo, hi = float(grid[i]), float(grid[i + 1])
             if best is not None and lo >= best[0]:
                 break
@@ -81,18 +89,62 @@ def first_hidden_crossing(
     return best
 
 
-def sample_steps(sol: Any, k: int) -> tuple[np.ndarray, np.ndarray] | None:
+def steps_to_scan(
+    events: Sequence[SegmentEvent], sol: Any, stopped: bool
+) -> tuple[np.ndarray | None, Sequence[SegmentEvent]]:
+    """The skip rule: a bool mask of the solver's steps that need scanning (``None``: all),
+    and the events that need looking at on them.
+
+    A step is skipped when every event keeps its sign over it provably. The slots of
+    affine atoms keep theirs where the dense output cannot move them onto their band
+    (:meth:`~hybrid_automata.slot_values.SlotValues.step_signs`); an event's tree
+    (:attr:`SegmentEvent.decided_by`) then decides its sign three-valued (a conjunction is
+    negative once one atom is). For an edge whose event also holds a target-invariant term,
+    only a false guard counts. An event decided on every step that is scanned is not looked
+    at. Events with an offset or a gate (after a stalled segment), or with no tree, make
+    every step scanned. The last step of a segment that ends at an event's root is always
+    scanned; a segment of at most :data:`SKIP_MIN_STEPS` steps that ends so is scanned whole
+    (the rule would cost more than it saves)."""
+    n_steps = len(sol.t) - 1
+    if stopped and n_steps <= SKIP_MIN_STEPS:
+        return None, events
+    spans = step_spans(sol.sol)
+    if spans is None or len(spans.t_old) != n_steps:
+        return None, events
+    undecided: list[np.ndarray] = []
+    for ev in events:
+        if ev.slots is None or ev.decided_by is None or ev.offset or ev.gate > -math.inf:
+            return None, events
+        slot_signs = ev.slots.step_signs(spans)
+        if slot_signs is None:
+            return None, events
+        sign = ev.decided_by.signs(slot_signs)
+        undecided.append((sign >= 0) if ev.negative_only else (sign == 0))
+    need = np.logical_or.reduce(undecided) if undecided else np.zeros(n_steps, dtype=bool)
+    if stopped:
+        need[-1] = True
+    return need, [ev for ev, u in zip(events, undecided, strict=True) if u[need].any()]
+
+
+#: Segments that end at a root after at most this many steps are scanned without the skip rule.
+SKIP_MIN_STEPS = 3
+
+
+def sample_steps(sol: Any, k: int, steps: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray] | None:
     """``k + 1`` equally spaced samples of every step (shared end points once): the times
     (n,) and the states (n_vars, n). RK23/RK45 steps are evaluated together in one array
     expression (the interpolant's formula, ``y_old + h Q [x, x^2, ...]``); other methods
-    through the dense output."""
+    through the dense output. With ``steps`` (a bool mask over the steps), only those steps,
+    each with all its ``k + 1`` samples (a step's end repeats as the next one's start)."""
     ts = np.asarray(sol.t, dtype=float)
+    if steps is not None:
+        return _sample_some(sol, k, np.flatnonzero(steps))
     a, b = ts[:-1], ts[1:]
     if len(a) == 0 or not (b > a).all():
-        steps = [(lo, hi) for lo, hi in itertools.pairwise(ts) if hi > lo]
-        if not steps:
+        spans = [(lo, hi) for lo, hi in itertools.pairwise(ts) if hi > lo]
+        if not spans:
             return None
-        grid = np.unique(np.concatenate([np.linspace(lo, hi, k + 1) for lo, hi in steps]))
+        grid = np.unique(np.concatenate([np.linspace(lo, hi, k + 1) for lo, hi in spans]))
         return grid, np.asarray(sol.sol(grid), dtype=float)
     frac = np.linspace(0.0, 1.0, k + 1)
     times = a[:, None] + (b - a)[:, None] * frac[None, :]
@@ -116,6 +168,30 @@ def sample_steps(sol: Any, k: int) -> tuple[np.ndarray, np.ndarray] | None:
         return grid, flat
     grid = np.concatenate([times[:, :-1].ravel(), b[-1:]])
     return grid, np.asarray(sol.sol(grid), dtype=float)
+
+
+def _sample_some(sol: Any, k: int, which: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``k + 1`` samples of each step in ``which`` (indices into the steps), the solver's own
+    end points kept bit for bit."""
+    ts = np.asarray(sol.t, dtype=float)
+    a, b = ts[which], ts[which + 1]
+    frac = np.linspace(0.0, 1.0, k + 1)
+    times = a[:, None] + (b - a)[:, None] * frac[None, :]
+    times[:, -1] = b
+    grid = times.ravel()
+    stack = rk_stack(sol.sol)
+    if stack is not None:
+        _, h, Q, y_old = stack
+        h, Q, y_old = h[which], Q[which], y_old[which]
+        x = (times - a[:, None]) / h[:, None]
+        powers = np.cumprod(np.repeat(x[:, :, None], Q.shape[2], axis=2), axis=2)
+        states = y_old[:, :, None] + h[:, None, None] * np.matmul(Q, powers.transpose(0, 2, 1))
+    else:
+        states = np.asarray(sol.sol(grid), dtype=float).reshape(-1, len(which), k + 1).transpose(1, 0, 2)
+    ends = np.asarray(sol.y, dtype=float)
+    states[:, :, 0] = ends[:, which].T
+    states[:, :, -1] = ends[:, which + 1].T
+    return grid, states.transpose(1, 0, 2).reshape(states.shape[1], -1)
 
 
 def _locate(ev: SegmentEvent, sol: Any, lo: float, hi: float) -> float | None:

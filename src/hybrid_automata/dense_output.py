@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import bisect
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from .model import FloatArray
 
-__all__ = ["PiecewiseDense", "dense_bytes", "rk_stack", "solution_values"]
+__all__ = ["PiecewiseDense", "StepSpans", "dense_bytes", "rk_stack", "solution_values", "step_spans"]
 
 
 def rk_stack(sol: Any) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None:
@@ -25,6 +26,46 @@ def rk_stack(sol: Any) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] 
         np.array([i.h for i in interps]),
         np.stack([i.Q for i in interps]),
         np.stack([i.y_old for i in interps]),
+    )
+
+
+@dataclass(frozen=True)
+class StepSpans:
+    """How far the dense output of each step can move from the step's start.
+
+    Over step ``j`` (``t_old[j]`` to ``t_new[j]``), ``y(t) - y_old[j] = sum_p coeffs[j, :, p]
+    w_p(t)`` with weights ``|w_p| <= 1`` on the step; so a linear function ``c . y`` moves by at
+    most ``sum_p |c . coeffs[j, :, p]|``. Shapes (m,), (m,), (m, n_vars), (m, n_vars, P).
+    """
+
+    t_old: FloatArray
+    t_new: FloatArray
+    y_old: FloatArray
+    coeffs: FloatArray
+
+
+def step_spans(sol: Any) -> StepSpans | None:
+    """The :class:`StepSpans` of an ``OdeSolution`` whose pieces are all RK23/RK45
+    interpolants (``y - y_old = h Q [x, x^2, ...]``, ``0 <= x <= 1``: weights ``x^p``) or all
+    DOP853 ones (``F`` folded with factors ``x`` and ``1 - x``, each in [0, 1]: the weights are
+    products of them); ``None`` for other methods."""
+    interps = getattr(sol, "interpolants", None)
+    if not interps:
+        return None
+    kind = type(interps[0]).__name__
+    if not all(type(i).__name__ == kind for i in interps):
+        return None
+    if kind == "RkDenseOutput":
+        coeffs = np.stack([i.h * i.Q for i in interps])
+    elif kind == "Dop853DenseOutput":
+        coeffs = np.stack([np.asarray(i.F).T for i in interps])
+    else:
+        return None
+    return StepSpans(
+        np.array([i.t_old for i in interps], dtype=float),
+        np.array([i.t for i in interps], dtype=float),
+        np.stack([i.y_old for i in interps]).astype(float),
+        coeffs,
     )
 
 

@@ -70,6 +70,14 @@ class Robustness:
     def constant(self) -> float | None:
         return self.node[1] if self.node[0] == "const" else None
 
+    def signs(self, slot_signs: np.ndarray) -> np.ndarray:
+        """The sign of ``rho`` where the slots' signs decide it, else 0: ``slot_signs`` holds
+        -1, 0 (unknown) or +1 per slot and column (shape (n_slots, m)). A minimum is negative
+        when one child is, positive when all are; a maximum the mirror; ``band``/``absm``
+        nodes compare a value with a band and stay unknown."""
+        out = _sign_grid(self.node, slot_signs)
+        return np.broadcast_to(np.asarray(out, dtype=float), slot_signs.shape[1:])
+
 
 def build_robustness(cond: Condition, slots: SlotValues, view: PointView) -> Robustness:
     """The robustness tree of ``cond`` for a segment starting at ``view``'s point."""
@@ -138,6 +146,21 @@ def _compile_scalar(node: Node) -> Callable[[Sequence[float]], float]:
 _COMPILED: dict[str, Callable[[Sequence[float]], float]] = {}
 
 
+def _sign_grid(node: Node, signs: np.ndarray) -> Any:
+    tag = node[0]
+    if tag == "slot":
+        return signs[node[1]]
+    if tag in ("min", "max"):
+        fn = np.minimum if tag == "min" else np.maximum
+        out = _sign_grid(node[1][0], signs)
+        for k in node[1][1:]:
+            out = fn(out, _sign_grid(k, signs))
+        return out
+    if tag == "const":
+        return float(np.sign(node[1]))
+    return 0.0
+
+
 def _eval_grid(node: Node, v: np.ndarray) -> Any:
     tag = node[0]
     if tag == "slot":
@@ -176,6 +199,13 @@ class SegmentEvent:
     #: that made no progress, so that an event at a discontinuity of its function (where the
     #: root lands on the old side) is looked at again just past it.
     gate: float = -math.inf
+    #: For the scan's skip rule: the :class:`SlotValues` whose slots ``decided_by`` is built
+    #: on; where that tree's sign is decided (:meth:`Robustness.signs`) the event has the
+    #: same sign (``None``: not known, every step is scanned). With ``negative_only`` (an
+    #: edge whose event is ``min(rho_guard, target term)``), only a negative sign carries over.
+    slots: SlotValues | None = None
+    decided_by: Robustness | None = None
+    negative_only: bool = False
 
     def __call__(self, t: float, y: np.ndarray) -> float:
         if t < self.gate and self.direction:

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import sympy
 
-from .affine_flow import affine_split
+from .affine_flow import affine_rows, affine_split
 from .codegen import Output, VectorFunction, compile_vector, describe_point
 from .errors import EvaluationError
 from .expressions import Atom, condition_atoms
@@ -117,6 +117,13 @@ class LocationFunctions:
                 const = np.array(fn.point(0.0, [], []), dtype=float) if fn.constant else None
                 self._affine = (matrix, fn, const)
         return self._affine
+
+    @property
+    def affine_atoms(self) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """``(C, e, affine)``: atom ``i`` is ``C[i] . y + e[i] t + const`` where ``affine[i]``
+        (names of variables and ``t`` only, number coefficients; see
+        :func:`~hybrid_automata.affine_flow.affine_rows`)."""
+        return affine_rows(tuple(self._atom_syms), self.variables)
 
     @property
     def atoms_function(self) -> VectorFunction:

@@ -134,9 +134,9 @@ def segment_events(
 
     def add_surfaces(rob: Robustness, role: str, band: float) -> None:
         for i in rob.surfaces:
-            events.append(
-                SegmentEvent(role, 0.0, _raw(slots, i), _raw_grid(slots, i), slots.atoms[i].text, band0=band)
-            )
+            ev = SegmentEvent(role, 0.0, _raw(slots, i), _raw_grid(slots, i), slots.atoms[i].text, band0=band)
+            ev.slots, ev.decided_by = slots, Robustness(("slot", i))
+            events.append(ev)
 
     for idx, edge in loc.edges:
         if phase.is_forced(edge):
@@ -160,16 +160,18 @@ def segment_events(
                 max(band, term[1]),
             )
             ev.edge = idx
+            ev.negative_only = True
+        ev.slots, ev.decided_by = slots, rob
         events.append(ev)
     rob = build_robustness(loc.invariant, slots, view)
     band = _condition_band(loc.invariant, view)
     add_surfaces(rob, "invariant", band)
     if rob.constant is None:
-        events.append(
-            SegmentEvent(
-                "invariant", -1.0, _scalar(rob, slots), _grid(rob, slots), f"invariant of {loc.name!r}", band
-            )
+        ev = SegmentEvent(
+            "invariant", -1.0, _scalar(rob, slots), _grid(rob, slots), f"invariant of {loc.name!r}", band
         )
+        ev.slots, ev.decided_by = slots, rob
+        events.append(ev)
     if stalled:
         widen = 10.0 ** min(stalled - 1, 6)
         gate = t + TIME_RESOLUTION * max(1.0, abs(t)) * 4.0**stalled

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from .boundary import BoundaryError, PointView, atoms_ahead, probe_step
+from .dense_output import StepSpans
 from .errors import HybridAutomatonError
 from .expressions import Atom
 from .runtime import CompiledLocation
@@ -70,6 +71,8 @@ class SlotValues:
         self._grid_psi: np.ndarray | None = None
         self.following = False
         self.trajectory: Any = None
+        self._signs_key: StepSpans | None = None
+        self._signs: np.ndarray | None = None
 
     def _tangent(self, t: float) -> np.ndarray | None:
         if not self.following:
@@ -172,6 +175,44 @@ class SlotValues:
             self._grid_psi = None
         return self._grid_raw
 
+    def step_signs(self, spans: StepSpans) -> np.ndarray | None:
+        """The sign each slot provably keeps over each step, 0 where not known: shape
+        (n_slots, m) (the scan's skip rule).
+
+        Slot ``i`` keeps its sign over step ``j`` when its atom is affine (``s = c . y + e t +
+        d``, :attr:`~hybrid_automata.location_functions.LocationFunctions.affine_atoms`) and
+        ``|s(start)| > B + beta``: ``B = sum_p |c . coeffs_p| + |e| |h|`` bounds how far ``s``
+        moves over the step (:class:`~hybrid_automata.dense_output.StepSpans`) and ``beta``
+        bounds its band there (``event_tol (1 + sum_k |c_k| (1 + |y_k|) + |e| (1 + |t|))`` with
+        ``|y_k|`` at most its start value plus its own span). Then ``s`` keeps its sign and
+        ``psi = s``, off the band. Rounding is covered by a margin of a few hundred ulps of
+        the terms. Remembered for the last ``spans`` (by identity). ``None`` when no atom is
+        affine or the values at the steps' starts cannot be computed."""
+        if spans is self._signs_key:
+            return self._signs
+        self._signs_key = spans
+        self._signs = None
+        C_all, e_all, affine_all = self._loc.functions.affine_atoms
+        cols = self._columns
+        affine = affine_all[cols]
+        if not affine.any():
+            return None
+        C, e = C_all[cols], e_all[cols]
+        try:
+            s0 = np.asarray(self._loc.atom_values_grid(spans.t_old, spans.y_old.T), dtype=float)[cols]
+        except (HybridAutomatonError, ArithmeticError, ValueError, TypeError):
+            return None
+        h = np.abs(spans.t_new - spans.t_old)
+        moves = np.abs(np.matmul(C[None, :, :], spans.coeffs)).sum(axis=2) + np.abs(e)[None, :] * h[:, None]
+        reach = np.abs(spans.y_old) + np.abs(spans.coeffs).sum(axis=2)  # (m, n_vars)
+        t_reach = np.maximum(np.abs(spans.t_old), np.abs(spans.t_new))
+        size = (1.0 + reach) @ np.abs(C).T + np.abs(e)[None, :] * (1.0 + t_reach[:, None])
+        margin = moves + self._event_tol * (1.0 + size) + 256 * _EPS * (size + np.abs(s0.T) + moves)
+        with np.errstate(invalid="ignore"):
+            kept = (np.abs(s0.T) > margin) & affine[None, :]
+        self._signs = np.where(kept.T, np.sign(s0), 0.0)
+        return self._signs
+
     def grid(self, ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
         """``psi`` at every grid point: shape (n_slots, n_points); ``ys`` is (n_vars, n_points).
         One array call for the raw values; per-point work only where an atom is near zero."""
@@ -189,6 +230,8 @@ class SlotValues:
         self._grid_psi = psi
         return psi
 
+
+_EPS = float(np.finfo(float).eps)
 
 #: No band is wider than this many ``event_tol`` (a cheap pre-test before a band is computed).
 _BAND_CAP = 1e7

@@ -60,6 +60,7 @@ __all__ = [
     "classify",
     "classify_type",
     "gamma",
+    "numeric_determinant",
     "secondary_determinant",
     "secondary_sets",
 ]
@@ -194,9 +195,23 @@ def secondary_determinant(
     reference: Posture = (0.0, 0.0),
     sign: float = 1.0,
 ) -> float:
-    """Numeric det Ns at posture ``q``, columns in the order of ``secondary``."""
+    """Numeric det Ns at posture ``q``, columns in the order of ``secondary``; exactly 0.0
+    where it lies within rounding of zero (see :func:`numeric_determinant`)."""
     network = robot_network_matrix(chain, q, reference=reference, sign=sign)
-    return float(np.linalg.det(network[:, chain.indices(secondary)]))
+    return numeric_determinant(network[:, chain.indices(secondary)])
+
+
+def numeric_determinant(matrix: npt.ArrayLike) -> float:
+    """``det(matrix)``, or exactly 0.0 when ``|det|`` is below the rounding of LU
+    factorisation: ``8 n eps`` times Hadamard's bound (the product of the column norms).
+
+    A singular posture (two collinear columns) then gives the same 0.0 (and ``α = inf``) on
+    every machine, whatever rounding the BLAS kernel in use makes; nonsingular ones keep their
+    value."""
+    m = np.asarray(matrix, dtype=float)
+    value = float(np.linalg.det(m))
+    bound = float(np.prod(np.linalg.norm(m, axis=0)))
+    return 0.0 if abs(value) <= 8 * m.shape[0] * np.finfo(float).eps * bound else value
 
 
 def gamma(

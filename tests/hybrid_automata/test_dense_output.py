@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hybrid_automata.dense_output import PiecewiseDense, rk_stack, solution_values
+from hybrid_automata.dense_output import PiecewiseDense, rk_stack, solution_values, step_spans
 from hybrid_automata.stepping import integrate_flow
 
 
@@ -51,3 +51,41 @@ def test_piecewise_dense_picks_each_piece() -> None:
     ts = np.linspace(0.0, 2.0, 41)
     np.testing.assert_allclose(dense(ts)[0], np.cos(ts), atol=1e-8)
     assert dense(0.5).shape == (2,)
+
+
+@pytest.mark.parametrize("method", ["RK23", "RK45", "DOP853"])
+def test_step_spans_bound_how_far_each_step_moves(method: str) -> None:
+    run = integrate_flow(
+        lambda t, y: np.array([3.0 * y[1], -3.0 * y[0] - 0.1 * y[1], 1.0]),
+        0.0,
+        np.array([1.0, 0.0, -2.0]),
+        6.0,
+        method=method,
+        events=[],
+        rtol=1e-6,
+        atol=1e-9,
+        max_step=np.inf,
+    )
+    spans = step_spans(run.sol)
+    assert spans is not None and len(spans.t_old) == len(run.t) - 1
+    np.testing.assert_array_equal(spans.t_old, run.t[:-1])
+    np.testing.assert_array_equal(spans.y_old, run.y[:, :-1].T)
+    c = np.array([0.7, -1.3, 0.2])
+    worst = 0.0
+    for j in range(len(spans.t_old)):
+        ts = np.linspace(spans.t_old[j], spans.t_new[j], 101)
+        moved = np.abs(run.sol(ts) - spans.y_old[j][:, None]).max(axis=1)
+        bound = np.abs(spans.coeffs[j]).sum(axis=1)
+        assert (moved <= bound * (1 + 1e-12) + 1e-15).all()
+        linear = np.abs(c @ (run.sol(ts) - spans.y_old[j][:, None])).max()
+        assert linear <= np.abs(c @ spans.coeffs[j]).sum() * (1 + 1e-12) + 1e-15
+        worst = max(worst, float((moved / bound).max()))
+    assert worst > 0.5  # the bound is not loose by orders of magnitude
+
+
+def test_step_spans_of_other_methods_are_none() -> None:
+    run = integrate_flow(
+        _oscillator, 0.0, np.array([1.0, 0.0]), 2.0, method="Radau", events=[], rtol=1e-6, atol=1e-9,
+        max_step=1.0,
+    )
+    assert step_spans(run.sol) is None

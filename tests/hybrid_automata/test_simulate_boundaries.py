@@ -59,7 +59,9 @@ def reference_quadrant_switches(d: float, k: float, x0: tuple[float, float], t_e
             break
         for i in range(2):
             if len(sol.t_events[i]):
-                directions[i] = -1.0 if sol.y_events[i][0][i] >= 0 and flows[mode](t, x)[i] > 0 else 1.0
+                # Armed against the crossing's direction (the sign of the slope there, not of
+                # the root's value: Brent may land it on either side of zero by an ulp).
+                directions[i] = -1.0 if flows[mode](t, x)[i] > 0 else 1.0
         times.append(t)
         mode = "B" if mode == "A" else "A"
     return times

@@ -163,3 +163,15 @@ def test_gamma_of_type1_state(chain_2p4r: PlanarChain) -> None:
 def test_singular_vicinity_raises(chain_2p4r: PlanarChain) -> None:
     with pytest.raises(SingularSecondaryError, match=r"state 'q0'.*q2=0"):
         KinematicState.build(chain_2p4r, "q0", ["q1", "q2", "q3"], {"q2": 0.0})
+
+
+def test_numeric_determinant_is_exactly_zero_within_rounding() -> None:
+    from singularity_avoidance.states import numeric_determinant
+
+    a = np.array([0.3, -1.7, 2.2])
+    b = np.array([1.1, 0.4, -0.9])
+    collinear = np.column_stack([a, b, (1 / 3) * a + np.sqrt(2) * b])  # rank 2, det rounds to ~1e-16
+    assert numeric_determinant(collinear) == 0.0
+    regular = np.column_stack([a, b, np.cross(a, b) * 1e-6])  # small but well above rounding
+    assert numeric_determinant(regular) == pytest.approx(np.linalg.det(regular), rel=1e-12)
+    assert numeric_determinant(regular) != 0.0

@@ -1,0 +1,188 @@
+"""The missed-crossing scan and its skip rule (provably crossing-free steps are not sampled)."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import hybrid_automata.crossing_scan as crossing_scan
+from hybrid_automata.dense_output import step_spans
+from hybrid_automata.events import Robustness, SegmentEvent
+from hybrid_automata.model import HybridAutomaton, edge_from_text, location_from_text
+from hybrid_automata.simulate import simulate
+from hybrid_automata.stepping import integrate_flow
+
+from .examples import bouncing_ball
+
+
+def peaks(w: float, level: float, tilt: float = 0.0) -> HybridAutomaton:
+    """A rotation ``x = sin(w t)``, ``v = cos(w t)`` that switches at ``x + tilt t = level``:
+    with ``level`` near 1 the two crossings around each peak fit in one solver step (the
+    sine trap, with affine atoms)."""
+    low, high = f"x + {tilt!r}*t <= {level!r}", f"x + {tilt!r}*t >= {level!r}"
+    return HybridAutomaton(
+        name="peaks",
+        variables=("x", "v"),
+        locations=(
+            location_from_text("low", {"x": f"{w!r}*v", "v": f"-{w!r}*x"}, low),
+            location_from_text("high", {"x": f"{w!r}*v", "v": f"-{w!r}*x"}, high),
+        ),
+        edges=(edge_from_text("low", "high", None, high), edge_from_text("high", "low", None, low)),
+        initial_location="low",
+        initial_state={"x": 0.0, "v": 1.0},
+    )
+
+
+def peak_times(w: float, level: float, t_end: float) -> list[float]:
+    """Zeros of ``sin(w t) - level`` in (0, t_end] (the run of :func:`peaks`, untilted)."""
+    a = math.acos(level)
+    out = []
+    k = 0
+    while True:
+        pair = [(math.pi / 2 + 2 * math.pi * k - a) / w, (math.pi / 2 + 2 * math.pi * k + a) / w]
+        out += [t for t in pair if 0 < t <= t_end]
+        if pair[0] > t_end:
+            return out
+        k += 1
+
+
+def _jump_times(automaton: HybridAutomaton, **options: Any) -> list[float]:
+    return [jp.t for jp in simulate(automaton, **options).jumps]
+
+
+def test_affine_sine_trap_misses_no_peak() -> None:
+    # Each peak above 0.99999 lasts 3 ms, inside one solver step: only the scan sees it.
+    tr = simulate(peaks(3.0, 0.99999), t_end=20.0, max_step=math.inf)
+    np.testing.assert_allclose([jp.t for jp in tr.jumps], peak_times(3.0, 0.99999, 20.0), rtol=0, atol=1e-5)
+    assert tr.stats["missed_crossings_recovered"] == 10
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    w=st.floats(0.5, 8.0),
+    level=st.floats(0.9, 0.999999),
+    tilt=st.floats(-0.02, 0.02),
+    method=st.sampled_from(["RK23", "RK45", "DOP853"]),
+)
+def test_skip_rule_changes_no_jump(w: float, level: float, tilt: float, method: str) -> None:
+    opts = {"t_end": 12.0, "max_step": math.inf, "method": method, "rtol": 1e-8, "atol": 1e-10}
+    with_rule = _jump_times(peaks(w, level, tilt), **opts)
+    real = crossing_scan.steps_to_scan
+    crossing_scan.steps_to_scan = lambda events, sol, stopped: (None, events)  # type: ignore[assignment]
+    try:
+        without = _jump_times(peaks(w, level, tilt), **opts)
+    finally:
+        crossing_scan.steps_to_scan = real  # type: ignore[assignment]
+    assert with_rule == without
+
+
+def _claims(automaton: HybridAutomaton, monkeypatch: pytest.MonkeyPatch, **options: Any) -> list[Any]:
+    """Every (solution, event, per-step sign) the skip rule relied on during a run."""
+    seen: list[Any] = []
+    real = crossing_scan.steps_to_scan
+
+    def spy(events: Any, sol: Any, stopped: bool) -> Any:
+        need, kept = real(events, sol, stopped)
+        spans = step_spans(sol.sol)
+        if need is not None and spans is not None:
+            for ev in events:
+                signs = ev.slots.step_signs(spans)
+                seen.append((sol, ev, spans, signs))
+        return need, kept
+
+    monkeypatch.setattr(crossing_scan, "steps_to_scan", spy)
+    simulate(automaton, **options)
+    return seen
+
+
+@pytest.mark.parametrize(
+    "automaton",
+    [peaks(3.0, 0.999), peaks(1.0, 0.5, 0.01), bouncing_ball()],
+    ids=["peaks", "tilted", "ball"],
+)
+@pytest.mark.parametrize("method", ["RK23", "RK45", "DOP853"])
+def test_claimed_signs_hold_on_a_fine_grid(
+    automaton: HybridAutomaton, method: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    claims = _claims(automaton, monkeypatch, t_end=6.0, max_step=math.inf, method=method)
+    checked = 0
+    for sol, ev, spans, signs in claims:
+        slots = ev.slots
+        loc = slots._loc
+        for j in range(len(spans.t_old)):
+            decided = np.flatnonzero(signs[:, j])
+            if not len(decided):
+                continue
+            ts = np.linspace(spans.t_old[j], spans.t_new[j], 97)
+            ys = np.asarray(sol.sol(ts), dtype=float)
+            raw = slots.raw_grid(ts, ys)
+            scales = loc.functions.evaluate_grid(loc.functions.scales_function, ts, ys)[slots._columns]
+            band = slots._event_tol * (1.0 + scales)
+            for i in decided:
+                assert (np.sign(raw[i]) == signs[i, j]).all(), "a slot claimed to keep its sign changed it"
+                assert (np.abs(raw[i]) > band[i]).all(), "a slot claimed off its band reached it"
+                checked += 1
+    assert checked > 0
+
+
+def test_long_segments_scan_only_their_last_step(monkeypatch: pytest.MonkeyPatch) -> None:
+    scanned: list[tuple[int, int]] = []
+    real = crossing_scan.steps_to_scan
+
+    def spy(events: Any, sol: Any, stopped: bool) -> Any:
+        need, kept = real(events, sol, stopped)
+        scanned.append((len(sol.t) - 1, len(sol.t) - 1 if need is None else int(need.sum())))
+        return need, kept
+
+    monkeypatch.setattr(crossing_scan, "steps_to_scan", spy)
+    tr = simulate(peaks(1.0, 0.5), t_end=30.0, max_step=0.05)
+    assert len(tr.jumps) == len(peak_times(1.0, 0.5, 30.0))
+    long = [(n, k) for n, k in scanned if n > crossing_scan.SKIP_MIN_STEPS]
+    # The steps at the start (on the boundary just left) and near the root, nothing between.
+    assert long and all(k <= 3 for _, k in long)
+
+
+def test_non_affine_atoms_are_scanned_whole(monkeypatch: pytest.MonkeyPatch) -> None:
+    from .examples import sin5x
+
+    needs: list[Any] = []
+    real = crossing_scan.steps_to_scan
+
+    def spy(events: Any, sol: Any, stopped: bool) -> Any:
+        need, kept = real(events, sol, stopped)
+        needs.append(need)
+        return need, kept
+
+    monkeypatch.setattr(crossing_scan, "steps_to_scan", spy)
+    simulate(sin5x(), t_end=10.0, max_step=math.inf)
+    assert needs and all(n is None for n in needs)
+
+
+def test_offset_or_gated_events_make_every_step_scanned() -> None:
+    run = integrate_flow(
+        lambda t, y: np.array([y[1], -y[0]]), 0.0, np.array([1.0, 0.0]), 6.0,
+        method="RK45", events=[], rtol=1e-8, atol=1e-10, max_step=0.5,
+    )
+    assert len(run.t) - 1 > crossing_scan.SKIP_MIN_STEPS
+    for change in ({"offset": 0.5}, {"gate": 1.0}, {"decided_by": None}):
+        ev = SegmentEvent("edge", 1.0, lambda t, y: 0.0, None, "e")
+        ev.slots, ev.decided_by = object(), Robustness(("slot", 0))  # type: ignore[assignment]
+        for name, value in change.items():
+            setattr(ev, name, value)
+        assert crossing_scan.steps_to_scan([ev], run, True) == (None, [ev])
+
+
+def test_robustness_signs_are_three_valued() -> None:
+    signs = np.array([[1.0, -1.0, 0.0, 1.0], [1.0, 1.0, 1.0, 0.0]])
+    conj = Robustness(("min", [("slot", 0), ("slot", 1)]))
+    disj = Robustness(("max", [("slot", 0), ("slot", 1)]))
+    np.testing.assert_array_equal(conj.signs(signs), [1.0, -1.0, 0.0, 0.0])
+    np.testing.assert_array_equal(disj.signs(signs), [1.0, 1.0, 1.0, 1.0])
+    np.testing.assert_array_equal(Robustness(("band", 0, 1e-9)).signs(signs), [0.0] * 4)
+    capped = Robustness(("min", [("slot", 0), ("const", -2.0)]))
+    np.testing.assert_array_equal(capped.signs(signs), [-1.0] * 4)
