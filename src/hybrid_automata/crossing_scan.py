@@ -95,16 +95,18 @@ def steps_to_scan(
     """The skip rule: a bool mask of the solver's steps that need scanning (``None``: all),
     and the events that need looking at on them.
 
-    A step is skipped when every event keeps its sign over it provably. The slots of
-    affine atoms keep theirs where the dense output cannot move them onto their band
-    (:meth:`~hybrid_automata.slot_values.SlotValues.step_signs`); an event's tree
-    (:attr:`SegmentEvent.decided_by`) then decides its sign three-valued (a conjunction is
-    negative once one atom is). For an edge whose event also holds a target-invariant term,
-    only a false guard counts. An event decided on every step that is scanned is not looked
-    at. Events with an offset or a gate (after a stalled segment), or with no tree, make
-    every step scanned. The last step of a segment that ends at an event's root is always
-    scanned; a segment of at most :data:`SKIP_MIN_STEPS` steps that ends so is scanned whole
-    (the rule would cost more than it saves)."""
+    A step needs no scan for an event that provably cannot change sign twice in it: the
+    solver's own test between the step's ends sees a single change. Affine atoms are decided
+    per step (:meth:`~hybrid_automata.slot_values.SlotValues.step_signs`): a slot keeps its
+    sign, or moves monotonically (at most one zero). The event's tree
+    (:attr:`SegmentEvent.decided_by`) is a ``min``/``max`` of slots, so its sign is a function
+    of the slots' signs (a conjunction is negative once one atom is): it is decided when
+    the kept signs decide it, and changes at most once when exactly one slot it reads is
+    undecided and that one moves. For an edge whose event also holds a target-invariant term,
+    only a guard decided false counts. An event decided on every step that is scanned is not
+    looked at. Events with an offset or a gate (after a stalled segment), or with no tree,
+    make every step scanned; so does a segment of at most :data:`SKIP_MIN_STEPS` steps that
+    ends at a root (the rule would cost more than it saves)."""
     n_steps = len(sol.t) - 1
     if stopped and n_steps <= SKIP_MIN_STEPS:
         return None, events
@@ -115,14 +117,22 @@ def steps_to_scan(
     for ev in events:
         if ev.slots is None or ev.decided_by is None or ev.offset or ev.gate > -math.inf:
             return None, events
-        slot_signs = ev.slots.step_signs(spans)
-        if slot_signs is None:
+        found = ev.slots.step_signs(spans)
+        if found is None:
             return None, events
+        slot_signs, moving = found
         sign = ev.decided_by.signs(slot_signs)
-        undecided.append((sign >= 0) if ev.negative_only else (sign == 0))
+        if ev.negative_only:
+            undecided.append(sign >= 0)
+            continue
+        open_ = sign == 0
+        read = ev.decided_by.slot_indices
+        if read:
+            unknown = slot_signs[list(read)] == 0  # (k, m)
+            single_mover = (unknown.sum(axis=0) == 1) & (unknown & moving[list(read)]).any(axis=0)
+            open_ &= ~single_mover
+        undecided.append(open_)
     need = np.logical_or.reduce(undecided) if undecided else np.zeros(n_steps, dtype=bool)
-    if stopped:
-        need[-1] = True
     return need, [ev for ev, u in zip(events, undecided, strict=True) if u[need].any()]
 
 

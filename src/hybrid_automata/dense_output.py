@@ -35,13 +35,41 @@ class StepSpans:
 
     Over step ``j`` (``t_old[j]`` to ``t_new[j]``), ``y(t) - y_old[j] = sum_p coeffs[j, :, p]
     w_p(t)`` with weights ``|w_p| <= 1`` on the step; so a linear function ``c . y`` moves by at
-    most ``sum_p |c . coeffs[j, :, p]|``. Shapes (m,), (m,), (m, n_vars), (m, n_vars, P).
+    most ``sum_p |c . coeffs[j, :, p]|``. The same in powers of ``x = (t - t_old) / h``:
+    ``y - y_old = sum_k powers[j, :, k] x^(k + 1)``. Shapes (m,), (m,), (m, n_vars),
+    (m, n_vars, P), (m, n_vars, K).
     """
 
     t_old: FloatArray
     t_new: FloatArray
     y_old: FloatArray
     coeffs: FloatArray
+    powers: FloatArray
+
+    def slope_floor(self, c: FloatArray) -> FloatArray:
+        """A lower bound of ``|d(c . y)/dx|`` over each step, for rows ``c`` (shape (A, n_vars)):
+        ``|a_1| - sum_k k |a_k|`` with ``a = c . powers`` (shape (m, A); may be negative, then
+        nothing is known)."""
+        a = np.matmul(c[None, :, :], self.powers)  # (m, A, K)
+        k = np.arange(1, a.shape[2] + 1, dtype=float)
+        return np.abs(a[:, :, 0]) - (np.abs(a[:, :, 1:]) * k[1:]).sum(axis=2)
+
+
+def _dop853_weights() -> FloatArray:
+    """``W[i]``: the coefficients of ``x^1 .. x^7`` in the weight of ``F[i]`` in SciPy's
+    DOP853 interpolant (its loop folds ``F`` in reverse, times ``x`` and ``1 - x`` in turn)."""
+    out = np.zeros((7, 8))
+    for i in range(7):
+        poly = np.zeros(8)
+        for j, k in enumerate(reversed(range(7))):
+            if k == i:
+                poly[0] += 1.0
+            poly = np.roll(poly, 1) if j % 2 == 0 else poly - np.roll(poly, 1)  # times x, 1 - x
+        out[i] = poly
+    return out[:, 1:]
+
+
+_DOP853_WEIGHTS = _dop853_weights()
 
 
 def step_spans(sol: Any) -> StepSpans | None:
@@ -56,9 +84,10 @@ def step_spans(sol: Any) -> StepSpans | None:
     if not all(type(i).__name__ == kind for i in interps):
         return None
     if kind == "RkDenseOutput":
-        coeffs = np.stack([i.h * i.Q for i in interps])
+        coeffs = powers = np.stack([i.h * i.Q for i in interps])
     elif kind == "Dop853DenseOutput":
         coeffs = np.stack([np.asarray(i.F).T for i in interps])
+        powers = coeffs @ _DOP853_WEIGHTS
     else:
         return None
     return StepSpans(
@@ -66,6 +95,7 @@ def step_spans(sol: Any) -> StepSpans | None:
         np.array([i.t for i in interps], dtype=float),
         np.stack([i.y_old for i in interps]).astype(float),
         coeffs,
+        powers,
     )
 
 

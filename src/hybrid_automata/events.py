@@ -70,6 +70,23 @@ class Robustness:
     def constant(self) -> float | None:
         return self.node[1] if self.node[0] == "const" else None
 
+    @property
+    def slot_indices(self) -> tuple[int, ...] | None:
+        """The slots the tree reads (each once), or ``None`` when it holds a ``band``/``absm``
+        node (whose sign is not a function of slot signs)."""
+        found: set[int] = set()
+
+        def walk(node: Node) -> bool:
+            tag = node[0]
+            if tag == "slot":
+                found.add(int(node[1]))
+                return True
+            if tag in ("min", "max"):
+                return all(walk(k) for k in node[1])
+            return tag == "const"
+
+        return tuple(sorted(found)) if walk(self.node) else None
+
     def signs(self, slot_signs: np.ndarray) -> np.ndarray:
         """The sign of ``rho`` where the slots' signs decide it, else 0: ``slot_signs`` holds
         -1, 0 (unknown) or +1 per slot and column (shape (n_slots, m)). A minimum is negative

@@ -72,7 +72,7 @@ class SlotValues:
         self.following = False
         self.trajectory: Any = None
         self._signs_key: StepSpans | None = None
-        self._signs: np.ndarray | None = None
+        self._signs: tuple[np.ndarray, np.ndarray] | None = None
 
     def _tangent(self, t: float) -> np.ndarray | None:
         if not self.following:
@@ -175,19 +175,26 @@ class SlotValues:
             self._grid_psi = None
         return self._grid_raw
 
-    def step_signs(self, spans: StepSpans) -> np.ndarray | None:
-        """The sign each slot provably keeps over each step, 0 where not known: shape
-        (n_slots, m) (the scan's skip rule).
+    def step_signs(self, spans: StepSpans) -> tuple[np.ndarray, np.ndarray] | None:
+        """What the dense output lets each slot do over each step (the scan's skip rule):
+        the sign a slot provably keeps (-1 or +1; 0 where not known) and whether it provably
+        moves monotonically off its resting band (bool), both of shape (n_slots, m).
 
-        Slot ``i`` keeps its sign over step ``j`` when its atom is affine (``s = c . y + e t +
-        d``, :attr:`~hybrid_automata.location_functions.LocationFunctions.affine_atoms`) and
-        ``|s(start)| > B + beta``: ``B = sum_p |c . coeffs_p| + |e| |h|`` bounds how far ``s``
-        moves over the step (:class:`~hybrid_automata.dense_output.StepSpans`) and ``beta``
-        bounds its band there (``event_tol (1 + sum_k |c_k| (1 + |y_k|) + |e| (1 + |t|))`` with
-        ``|y_k|`` at most its start value plus its own span). Then ``s`` keeps its sign and
-        ``psi = s``, off the band. Rounding is covered by a margin of a few hundred ulps of
-        the terms. Remembered for the last ``spans`` (by identity). ``None`` when no atom is
-        affine or the values at the steps' starts cannot be computed."""
+        Only affine atoms (``s = c . y + e t + d``,
+        :attr:`~hybrid_automata.location_functions.LocationFunctions.affine_atoms`) are
+        decided. Over step ``j`` (length ``h``), ``beta`` bounds the atom's band
+        (``event_tol (1 + sum_k |c_k| (1 + |y_k|) + |e| (1 + |t|))`` with ``|y_k|`` at most its
+        start value plus its span, :class:`~hybrid_automata.dense_output.StepSpans`):
+
+        * it keeps its sign when ``|s(start)| > B + beta``, ``B = sum_p |c . coeffs_p| + |e| h``
+          bounding how far ``s`` moves; then ``psi = s`` throughout;
+        * it moves when its slope provably exceeds ``beta`` throughout
+          (:meth:`~hybrid_automata.dense_output.StepSpans.slope_floor`): ``s`` is strictly
+          monotone, never resting, so it has at most one zero in the step.
+
+        Rounding is covered by a margin of a few hundred ulps of the terms. Remembered for the
+        last ``spans`` (by identity). ``None`` when no atom is affine or the values at the
+        steps' starts cannot be computed."""
         if spans is self._signs_key:
             return self._signs
         self._signs_key = spans
@@ -202,15 +209,18 @@ class SlotValues:
             s0 = np.asarray(self._loc.atom_values_grid(spans.t_old, spans.y_old.T), dtype=float)[cols]
         except (HybridAutomatonError, ArithmeticError, ValueError, TypeError):
             return None
-        h = np.abs(spans.t_new - spans.t_old)
-        moves = np.abs(np.matmul(C[None, :, :], spans.coeffs)).sum(axis=2) + np.abs(e)[None, :] * h[:, None]
+        h = np.abs(spans.t_new - spans.t_old)[:, None]
+        moves = np.abs(np.matmul(C[None, :, :], spans.coeffs)).sum(axis=2) + np.abs(e)[None, :] * h
         reach = np.abs(spans.y_old) + np.abs(spans.coeffs).sum(axis=2)  # (m, n_vars)
         t_reach = np.maximum(np.abs(spans.t_old), np.abs(spans.t_new))
         size = (1.0 + reach) @ np.abs(C).T + np.abs(e)[None, :] * (1.0 + t_reach[:, None])
-        margin = moves + self._event_tol * (1.0 + size) + 256 * _EPS * (size + np.abs(s0.T) + moves)
-        with np.errstate(invalid="ignore"):
-            kept = (np.abs(s0.T) > margin) & affine[None, :]
-        self._signs = np.where(kept.T, np.sign(s0), 0.0)
+        beta = self._event_tol * (1.0 + size)
+        slack = 256 * _EPS * (size + np.abs(s0.T) + moves)
+        floor = spans.slope_floor(C) - np.abs(e)[None, :] * h  # |d s / dx| over the step
+        with np.errstate(invalid="ignore", divide="ignore"):
+            kept = (np.abs(s0.T) > moves + beta + slack) & affine[None, :]
+            moving = (floor - slack > beta * h) & (h > 0) & affine[None, :]
+        self._signs = (np.where(kept.T, np.sign(s0), 0.0), moving.T)
         return self._signs
 
     def grid(self, ts: np.ndarray, ys: np.ndarray) -> np.ndarray:

@@ -110,13 +110,14 @@ def test_claimed_signs_hold_on_a_fine_grid(
     automaton: HybridAutomaton, method: str, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     claims = _claims(automaton, monkeypatch, t_end=6.0, max_step=math.inf, method=method)
-    checked = 0
-    for sol, ev, spans, signs in claims:
+    kept = moved = 0
+    for sol, ev, spans, (signs, moving) in claims:
         slots = ev.slots
         loc = slots._loc
         for j in range(len(spans.t_old)):
             decided = np.flatnonzero(signs[:, j])
-            if not len(decided):
+            movers = np.flatnonzero(moving[:, j])
+            if not len(decided) and not len(movers):
                 continue
             ts = np.linspace(spans.t_old[j], spans.t_new[j], 97)
             ys = np.asarray(sol.sol(ts), dtype=float)
@@ -126,8 +127,13 @@ def test_claimed_signs_hold_on_a_fine_grid(
             for i in decided:
                 assert (np.sign(raw[i]) == signs[i, j]).all(), "a slot claimed to keep its sign changed it"
                 assert (np.abs(raw[i]) > band[i]).all(), "a slot claimed off its band reached it"
-                checked += 1
-    assert checked > 0
+                kept += 1
+            for i in movers:
+                slope = np.diff(raw[i]) / np.diff(ts)
+                assert (np.sign(slope) == np.sign(slope[0])).all(), "a slot claimed monotone turned"
+                assert (np.abs(slope) > band[i][:-1]).all(), "a slot claimed moving rested"
+                moved += 1
+    assert kept > 0 and moved > 0
 
 
 def test_long_segments_scan_only_their_last_step(monkeypatch: pytest.MonkeyPatch) -> None:
