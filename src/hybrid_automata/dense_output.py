@@ -46,13 +46,15 @@ class StepSpans:
     coeffs: FloatArray
     powers: FloatArray
 
-    def slope_floor(self, c: FloatArray) -> FloatArray:
-        """A lower bound of ``|d(c . y)/dx|`` over each step, for rows ``c`` (shape (A, n_vars)):
-        ``|a_1| - sum_k k |a_k|`` with ``a = c . powers`` (shape (m, A); may be negative, then
-        nothing is known)."""
-        a = np.matmul(c[None, :, :], self.powers)  # (m, A, K)
-        k = np.arange(1, a.shape[2] + 1, dtype=float)
-        return np.abs(a[:, :, 0]) - (np.abs(a[:, :, 1:]) * k[1:]).sum(axis=2)
+    def linear_bounds(self, c: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """For rows ``c`` (shape (A, n_vars)), over each step: how far ``c . y`` can move
+        (``sum_p |c . coeffs_p|``) and a lower bound of its slope ``|d(c . y)/dx|``
+        (``|a_1| - sum_(k >= 2) k |a_k|`` with ``a = c . powers``; negative: nothing is known).
+        Both of shape (m, A)."""
+        a = np.abs(np.matmul(c, self.powers))  # (m, A, K)
+        moves = a.sum(axis=2) if self.powers is self.coeffs else np.abs(np.matmul(c, self.coeffs)).sum(axis=2)
+        floor = a[:, :, 0] - a[:, :, 1:] @ np.arange(2.0, a.shape[2] + 1)
+        return moves, floor
 
 
 def _dop853_weights() -> FloatArray:
@@ -83,20 +85,17 @@ def step_spans(sol: Any) -> StepSpans | None:
     kind = type(interps[0]).__name__
     if not all(type(i).__name__ == kind for i in interps):
         return None
+    t_old = np.array([i.t_old for i in interps], dtype=float)
+    t_new = np.array([i.t for i in interps], dtype=float)
     if kind == "RkDenseOutput":
-        coeffs = powers = np.stack([i.h * i.Q for i in interps])
+        coeffs = powers = (t_new - t_old)[:, None, None] * np.stack([i.Q for i in interps])
     elif kind == "Dop853DenseOutput":
-        coeffs = np.stack([np.asarray(i.F).T for i in interps])
+        coeffs = np.stack([i.F for i in interps]).transpose(0, 2, 1)
         powers = coeffs @ _DOP853_WEIGHTS
     else:
         return None
-    return StepSpans(
-        np.array([i.t_old for i in interps], dtype=float),
-        np.array([i.t for i in interps], dtype=float),
-        np.stack([i.y_old for i in interps]).astype(float),
-        coeffs,
-        powers,
-    )
+    y_old = np.stack([i.y_old for i in interps]).astype(float, copy=False)
+    return StepSpans(t_old, t_new, y_old, coeffs, powers)
 
 
 def solution_values(sol: Any, ts: FloatArray) -> FloatArray:

@@ -73,6 +73,7 @@ class SlotValues:
         self.trajectory: Any = None
         self._signs_key: StepSpans | None = None
         self._signs: tuple[np.ndarray, np.ndarray] | None = None
+        self._rows: Any = False  # _affine_rows, computed on first use
 
     def _tangent(self, t: float) -> np.ndarray | None:
         if not self.following:
@@ -184,12 +185,12 @@ class SlotValues:
         :attr:`~hybrid_automata.location_functions.LocationFunctions.affine_atoms`) are
         decided. Over step ``j`` (length ``h``), ``beta`` bounds the atom's band
         (``event_tol (1 + sum_k |c_k| (1 + |y_k|) + |e| (1 + |t|))`` with ``|y_k|`` at most its
-        start value plus its span, :class:`~hybrid_automata.dense_output.StepSpans`):
+        start value plus ``P max |coeffs|``, :class:`~hybrid_automata.dense_output.StepSpans`):
 
         * it keeps its sign when ``|s(start)| > B + beta``, ``B = sum_p |c . coeffs_p| + |e| h``
           bounding how far ``s`` moves; then ``psi = s`` throughout;
         * it moves when its slope provably exceeds ``beta`` throughout
-          (:meth:`~hybrid_automata.dense_output.StepSpans.slope_floor`): ``s`` is strictly
+          (:meth:`~hybrid_automata.dense_output.StepSpans.linear_bounds`): ``s`` is strictly
           monotone, never resting, so it has at most one zero in the step.
 
         Rounding is covered by a margin of a few hundred ulps of the terms. Remembered for the
@@ -199,29 +200,44 @@ class SlotValues:
             return self._signs
         self._signs_key = spans
         self._signs = None
-        C_all, e_all, affine_all = self._loc.functions.affine_atoms
-        cols = self._columns
-        affine = affine_all[cols]
-        if not affine.any():
+        rows = self._affine_rows()
+        if rows is None:
             return None
-        C, e = C_all[cols], e_all[cols]
+        C, abs_CT, abs_e, affine = rows
         try:
-            s0 = np.asarray(self._loc.atom_values_grid(spans.t_old, spans.y_old.T), dtype=float)[cols]
+            s0 = np.asarray(self._loc.atom_values_grid(spans.t_old, spans.y_old.T), dtype=float)
         except (HybridAutomatonError, ArithmeticError, ValueError, TypeError):
             return None
+        s0 = s0[self._columns].T
         h = np.abs(spans.t_new - spans.t_old)[:, None]
-        moves = np.abs(np.matmul(C[None, :, :], spans.coeffs)).sum(axis=2) + np.abs(e)[None, :] * h
-        reach = np.abs(spans.y_old) + np.abs(spans.coeffs).sum(axis=2)  # (m, n_vars)
-        t_reach = np.maximum(np.abs(spans.t_old), np.abs(spans.t_new))
-        size = (1.0 + reach) @ np.abs(C).T + np.abs(e)[None, :] * (1.0 + t_reach[:, None])
+        moves, floor = spans.linear_bounds(C)  # (m, n_slots)
+        # sum_k |c_k| (1 + |y_k|) over the step, with |y_k| <= |y_old_k| + P max |coeffs|
+        span = spans.coeffs.shape[2] * np.abs(spans.coeffs).max(axis=(1, 2))
+        size = (1.0 + np.abs(spans.y_old)) @ abs_CT + span[:, None] * abs_CT.sum(axis=0)
+        if abs_e is not None:  # atoms that read t
+            moves = moves + abs_e * h
+            floor = floor - abs_e * h
+            size = size + abs_e * (1.0 + np.maximum(np.abs(spans.t_old), np.abs(spans.t_new)))[:, None]
         beta = self._event_tol * (1.0 + size)
-        slack = 256 * _EPS * (size + np.abs(s0.T) + moves)
-        floor = spans.slope_floor(C) - np.abs(e)[None, :] * h  # |d s / dx| over the step
-        with np.errstate(invalid="ignore", divide="ignore"):
-            kept = (np.abs(s0.T) > moves + beta + slack) & affine[None, :]
-            moving = (floor - slack > beta * h) & (h > 0) & affine[None, :]
-        self._signs = (np.where(kept.T, np.sign(s0), 0.0), moving.T)
+        slack = 256 * _EPS * (size + np.abs(s0) + moves)
+        with np.errstate(invalid="ignore"):
+            kept = (np.abs(s0) > moves + beta + slack) & affine
+            moving = (floor - slack > beta * h) & (h > 0) & affine
+        self._signs = (np.where(kept, np.sign(s0), 0.0).T, moving.T)
         return self._signs
+
+    def _affine_rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, np.ndarray] | None:
+        """``(C, |C|^T, |e| or None, affine)`` of the slots' atoms, or ``None`` when none is affine."""
+        if self._rows is False:
+            C_all, e_all, affine_all = self._loc.functions.affine_atoms
+            cols = self._columns
+            affine = affine_all[cols]
+            if not affine.any():
+                self._rows = None
+            else:
+                e = np.abs(e_all[cols])
+                self._rows = (C_all[cols], np.abs(C_all[cols]).T.copy(), e if e.any() else None, affine)
+        return self._rows
 
     def grid(self, ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
         """``psi`` at every grid point: shape (n_slots, n_points); ``ys`` is (n_vars, n_points).
