@@ -110,13 +110,17 @@ def steps_to_scan(
     n_steps = len(sol.t) - 1
     if stopped and n_steps <= SKIP_MIN_STEPS:
         return None, events
+    for ev in events:
+        if ev.slots is None or ev.decided_by is None or ev.offset or ev.gate > -math.inf:
+            return None, events
+        if not ev.slots.has_affine_atoms:
+            return None, events
     spans = step_spans(sol.sol)
     if spans is None or len(spans.t_old) != n_steps:
         return None, events
     undecided: list[np.ndarray] = []
     for ev in events:
-        if ev.slots is None or ev.decided_by is None or ev.offset or ev.gate > -math.inf:
-            return None, events
+        assert ev.slots is not None and ev.decided_by is not None
         found = ev.slots.step_signs(spans)
         if found is None:
             return None, events

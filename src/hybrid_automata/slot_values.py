@@ -226,6 +226,11 @@ class SlotValues:
         self._signs = (np.where(kept, np.sign(s0), 0.0).T, moving.T)
         return self._signs
 
+    @property
+    def has_affine_atoms(self) -> bool:
+        """Whether :meth:`step_signs` can decide anything (some slot's atom is affine)."""
+        return self._affine_rows() is not None
+
     def _affine_rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, np.ndarray] | None:
         """``(C, |C|^T, |e| or None, affine)`` of the slots' atoms, or ``None`` when none is affine."""
         if self._rows is False:
