@@ -92,7 +92,7 @@ class Robustness:
         -1, 0 (unknown) or +1 per slot and column (shape (n_slots, m)). A minimum is negative
         when one child is, positive when all are; a maximum the mirror; ``band``/``absm``
         nodes compare a value with a band and stay unknown."""
-        out = _sign_grid(self.node, slot_signs)
+        out = _eval_grid(self.node, slot_signs, signs=True)
         return np.broadcast_to(np.asarray(out, dtype=float), slot_signs.shape[1:])
 
 
@@ -163,36 +163,25 @@ def _compile_scalar(node: Node) -> Callable[[Sequence[float]], float]:
 _COMPILED: dict[str, Callable[[Sequence[float]], float]] = {}
 
 
-def _sign_grid(node: Node, signs: np.ndarray) -> Any:
-    tag = node[0]
-    if tag == "slot":
-        return signs[node[1]]
-    if tag in ("min", "max"):
-        fn = np.minimum if tag == "min" else np.maximum
-        out = _sign_grid(node[1][0], signs)
-        for k in node[1][1:]:
-            out = fn(out, _sign_grid(k, signs))
-        return out
-    if tag == "const":
-        return float(np.sign(node[1]))
-    return 0.0
-
-
-def _eval_grid(node: Node, v: np.ndarray) -> Any:
+def _eval_grid(node: Node, v: np.ndarray, signs: bool = False) -> Any:
+    """The tree over slot values ``v``; with ``signs``, over slot signs (-1, 0, +1): then a
+    constant gives its sign and a ``band``/``absm`` node 0 (unknown)."""
     tag = node[0]
     if tag == "slot":
         return v[node[1]]
     if tag in ("min", "max"):
         fn = np.minimum if tag == "min" else np.maximum
-        out = _eval_grid(node[1][0], v)
+        out = _eval_grid(node[1][0], v, signs)
         for k in node[1][1:]:
-            out = fn(out, _eval_grid(k, v))
+            out = fn(out, _eval_grid(k, v, signs))
         return out
+    if tag in ("band", "absm") and signs:
+        return 0.0
     if tag == "band":
         return node[2] - np.abs(v[node[1]])
     if tag == "absm":
         return np.abs(v[node[1]]) - node[2]
-    return float(node[1])
+    return float(np.sign(node[1])) if signs else float(node[1])
 
 
 @dataclass
