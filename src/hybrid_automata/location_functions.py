@@ -186,13 +186,7 @@ class LocationFunctions:
         """Outputs of ``fn`` over a grid, shape ``(fn.size, n)``."""
         ts = np.asarray(ts, dtype=float).reshape(-1)
         Y = np.asarray(Y, dtype=float).reshape(len(self.variables), ts.shape[0])
-        ext: list[FloatArray] | None = None
-        if fn.externals:
-            cols = [
-                self.loc.external_values(fn.externals, float(tt), np.ascontiguousarray(Y[:, j]))
-                for j, tt in enumerate(ts)
-            ]
-            ext = list(np.array(cols, dtype=float).reshape(ts.shape[0], len(fn.externals)).T)
+        ext = self.loc.external_grid(fn.externals, ts, Y) if fn.externals else None
         return fn.grid_values(ts, Y, ext)
 
     def flow(self, t: float, y: FloatArray) -> FloatArray:

@@ -121,12 +121,19 @@ class Signal:
 
     Plug-ins use signals to expose quantities (e.g. a performance index) to guards,
     invariants and verification properties.
+
+    ``grid``, when given, is the same observable over many points in one call:
+    ``grid(ts, Y, location) -> values`` with ``ts`` of shape (n,), ``Y`` of (n_vars, n) and
+    values of (n,), equal to ``fn`` per column up to rounding. The simulator's crossing scan
+    and the property checks use it. If it raises, or returns the wrong shape or a non-finite
+    value, they fall back to ``fn`` point by point, which reports any error at its point.
     """
 
     name: str
     fn: Callable[[float, FloatArray, str], float]
     description: str = ""
     unit: str = ""
+    grid: Callable[[FloatArray, FloatArray, str], FloatArray] | None = None
 
 
 @dataclass(frozen=True)

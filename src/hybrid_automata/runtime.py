@@ -234,6 +234,44 @@ class CompiledLocation:
         for n, v in zip(unknowns, sol.x, strict=True):
             scope._cache[n] = float(v)
 
+    def signal_grid(self, name: str, ts: FloatArray, Y: FloatArray) -> FloatArray | None:
+        """Signal ``name`` over a grid (``ts`` (n,), ``Y`` (n_vars, n)) in one call of its
+        ``Signal.grid``, or ``None``: the name does not resolve to such a signal here, or the
+        call raised or gave a wrong shape or a non-finite value (then evaluate point by point,
+        which reports the error where it is)."""
+        fn = self.owner.signal_grids.get(name)
+        if fn is None or name in self._explicit_exprs or name in self.owner.inputs:
+            return None
+        if self._callable_alg is not None and name in self._callable_alg.names:
+            return None
+        if self._implicit is not None and name in self._implicit.unknowns:
+            return None
+        try:
+            values = np.asarray(fn(ts, Y, self.name), dtype=float)
+        except Exception:  # any failure: the point-by-point path reports it properly
+            return None
+        if values.shape != (len(ts),) or not np.isfinite(values).all():
+            return None
+        return values
+
+    def external_grid(self, names: tuple[str, ...], ts: FloatArray, Y: FloatArray) -> list[FloatArray]:
+        """Values of ``names`` over a grid: signals with a grid function in one call each
+        (:meth:`signal_grid`), the others point by point as :meth:`external_values`."""
+        found: dict[str, FloatArray] = {}
+        rest = []
+        for name in names:
+            values = self.signal_grid(name, ts, Y)
+            if values is None:
+                rest.append(name)
+            else:
+                found[name] = values
+        if rest:
+            cols = [self.external_values(tuple(rest), float(tt), np.ascontiguousarray(Y[:, j]))
+                    for j, tt in enumerate(ts)]
+            table = np.array(cols, dtype=float).reshape(len(ts), len(rest)).T
+            found.update(zip(rest, table, strict=True))
+        return [found[name] for name in names]
+
     def external_values(self, names: tuple[str, ...], t: float, y: FloatArray) -> list[float]:
         """Values of ``names`` (signals, plug-in or implicit algebraic variables, callable
         inputs) at one point, each plug-in callable called once."""
@@ -360,6 +398,10 @@ class CompiledAutomaton:
                 self.inputs[w.name] = w.value
         self.signals: dict[str, Callable[[float, FloatArray, str], float]] = {
             s.name: s.fn for s in automaton.signals
+        }
+        #: Signals that also evaluate over a grid in one call (``Signal.grid``).
+        self.signal_grids: dict[str, Callable[[FloatArray, FloatArray, str], FloatArray]] = {
+            s.name: s.grid for s in automaton.signals if s.grid is not None
         }
         self._atom_fns: dict[tuple[str, sympy.Expr], CompiledExpression] = {}
         self._expr_fns: dict[sympy.Expr, CompiledExpression] = {}

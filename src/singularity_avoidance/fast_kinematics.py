@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import TypeVar
 
 import numpy as np
 import numpy.typing as npt
@@ -32,8 +33,12 @@ Column = tuple[float, float, float]
 Pose = tuple[float, float, float]
 
 
-def det3(a: Column, b: Column, c: Column) -> float:
-    """Determinant of the 3 × 3 matrix with columns ``a, b, c``."""
+#: A float, or an array of them (the closed forms below work on both, elementwise).
+Scalars = TypeVar("Scalars", float, FloatArray)
+
+
+def det3(a: Sequence[Scalars], b: Sequence[Scalars], c: Sequence[Scalars]) -> Scalars:
+    """Determinant of the 3 × 3 matrix with columns ``a, b, c`` (elementwise on arrays)."""
     return (
         a[0] * (b[1] * c[2] - b[2] * c[1])
         - b[0] * (a[1] * c[2] - a[2] * c[1])
@@ -108,6 +113,33 @@ class FastChain:
         if ex != 0.0 or ey != 0.0:
             x += c * ex - s * ey
             y += s * ex + c * ey
+        return (x, y, theta), cols
+
+    def columns_grid(self, Q: FloatArray) -> tuple[tuple[FloatArray, ...], list[tuple[FloatArray, ...]]]:
+        """:meth:`columns` at many postures at once: ``Q`` of shape (n, N); the pose and each
+        screw as triples of (N,) arrays (the same operations per point, vectorised)."""
+        N = Q.shape[1]
+        x, y, theta = np.zeros(N), np.zeros(N), np.zeros(N)
+        c, s = np.ones(N), np.zeros(N)
+        ones, zeros = np.ones(N), np.zeros(N)
+        cols: list[tuple[FloatArray, ...]] = []
+        for i in range(self.n):
+            ox, oy = self.offsets[i]
+            if ox != 0.0 or oy != 0.0:
+                x, y = x + (c * ox - s * oy), y + (s * ox + c * oy)
+            qi = np.asarray(Q[i], dtype=float)
+            if self.revolute[i]:
+                cols.append((ones, y, -x))
+                theta = theta + qi
+                c, s = np.cos(theta), np.sin(theta)
+            else:
+                ax, ay = self.axes[i]
+                ux, uy = c * ax - s * ay, s * ax + c * ay
+                cols.append((zeros, ux, uy))
+                x, y = x + qi * ux, y + qi * uy
+        ex, ey = self.end_effector_offset
+        if ex != 0.0 or ey != 0.0:
+            x, y = x + (c * ex - s * ey), y + (s * ex + c * ey)
         return (x, y, theta), cols
 
     def pose(self, q: Sequence[float]) -> Pose:

@@ -234,6 +234,10 @@ class SignalTable:
 
     def _points(self, name: str, cl: Any, mask: NDArray[np.bool_]) -> FloatArray:
         where = np.flatnonzero(mask)
+        if len(where) and cl.owner.signal_grids.get(name) is not None:
+            values = cl.signal_grid(name, self.grid.t[where], self.grid.y[where].T)
+            if values is not None:  # one call of the signal's grid function
+                return np.asarray(values, dtype=float)
         out = np.empty(len(where))
         for n, i in enumerate(where):
             scope = self._scopes.get(int(i))
