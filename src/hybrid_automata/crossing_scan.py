@@ -54,7 +54,7 @@ def first_hidden_crossing(
     """
     if not events or sol.sol is None or len(sol.t) < 2:
         return None
-    steps, events = steps_to_scan(events, sol, stopped_by is not None)
+    steps, events = steps_to_scan(events, sol)
     if steps is not None and not steps.any():
         return None
     sampled = sample_steps(sol, dense_checks, steps)
@@ -90,7 +90,7 @@ def first_hidden_crossing(
 
 
 def steps_to_scan(
-    events: Sequence[SegmentEvent], sol: Any, stopped: bool
+    events: Sequence[SegmentEvent], sol: Any
 ) -> tuple[np.ndarray | None, Sequence[SegmentEvent]]:
     """The skip rule: a bool mask of the solver's steps that need scanning (``None``: all),
     and the events that need looking at on them.
@@ -105,10 +105,10 @@ def steps_to_scan(
     undecided and that one moves. For an edge whose event also holds a target-invariant term,
     only a guard decided false counts. An event decided on every step that is scanned is not
     looked at. Events with an offset or a gate (after a stalled segment), or with no tree,
-    make every step scanned; so does a segment of at most :data:`SKIP_MIN_STEPS` steps that
-    ends at a root (the rule would cost more than it saves)."""
+    make every step scanned; so does a segment of at most :data:`SKIP_MIN_STEPS` steps (the
+    rule would cost more than it saves)."""
     n_steps = len(sol.t) - 1
-    if stopped and n_steps <= SKIP_MIN_STEPS:
+    if n_steps <= SKIP_MIN_STEPS:
         return None, events
     for ev in events:
         if ev.slots is None or ev.decided_by is None or ev.offset or ev.gate > -math.inf:
@@ -140,8 +140,11 @@ def steps_to_scan(
     return need, [ev for ev, u in zip(events, undecided, strict=True) if u[need].any()]
 
 
-#: Segments that end at a root after at most this many steps are scanned without the skip rule.
-SKIP_MIN_STEPS = 3
+#: Segments of at most this many solver steps are scanned without the skip rule: there its
+#: bounds cost more than the vectorised scan they save (``python benchmarks/bench_engine.py``:
+#: with the rule on every segment the ball and the thermostat, 3 to 8 steps a segment, ran
+#: 5-15 % slower; the N-chain's 12-step segments ran up to 7 % faster).
+SKIP_MIN_STEPS = 10
 
 
 def sample_steps(sol: Any, k: int, steps: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray] | None:

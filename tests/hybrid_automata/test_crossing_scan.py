@@ -71,9 +71,14 @@ def test_affine_sine_trap_misses_no_peak() -> None:
 )
 def test_skip_rule_changes_no_jump(w: float, level: float, tilt: float, method: str) -> None:
     opts = {"t_end": 12.0, "max_step": math.inf, "method": method, "rtol": 1e-8, "atol": 1e-10}
-    with_rule = _jump_times(peaks(w, level, tilt), **opts)
+    threshold = crossing_scan.SKIP_MIN_STEPS
+    crossing_scan.SKIP_MIN_STEPS = 0  # the rule on every segment, however short
+    try:
+        with_rule = _jump_times(peaks(w, level, tilt), **opts)
+    finally:
+        crossing_scan.SKIP_MIN_STEPS = threshold
     real = crossing_scan.steps_to_scan
-    crossing_scan.steps_to_scan = lambda events, sol, stopped: (None, events)  # type: ignore[assignment]
+    crossing_scan.steps_to_scan = lambda events, sol: (None, events)  # type: ignore[assignment]
     try:
         without = _jump_times(peaks(w, level, tilt), **opts)
     finally:
@@ -85,9 +90,10 @@ def _claims(automaton: HybridAutomaton, monkeypatch: pytest.MonkeyPatch, **optio
     """Every (solution, event, per-step sign) the skip rule relied on during a run."""
     seen: list[Any] = []
     real = crossing_scan.steps_to_scan
+    monkeypatch.setattr(crossing_scan, "SKIP_MIN_STEPS", 0)  # the rule on every segment
 
-    def spy(events: Any, sol: Any, stopped: bool) -> Any:
-        need, kept = real(events, sol, stopped)
+    def spy(events: Any, sol: Any) -> Any:
+        need, kept = real(events, sol)
         spans = step_spans(sol.sol)
         if need is not None and spans is not None:
             for ev in events:
@@ -140,8 +146,8 @@ def test_long_segments_scan_only_their_last_step(monkeypatch: pytest.MonkeyPatch
     scanned: list[tuple[int, int]] = []
     real = crossing_scan.steps_to_scan
 
-    def spy(events: Any, sol: Any, stopped: bool) -> Any:
-        need, kept = real(events, sol, stopped)
+    def spy(events: Any, sol: Any) -> Any:
+        need, kept = real(events, sol)
         scanned.append((len(sol.t) - 1, len(sol.t) - 1 if need is None else int(need.sum())))
         return need, kept
 
@@ -159,8 +165,8 @@ def test_non_affine_atoms_are_scanned_whole(monkeypatch: pytest.MonkeyPatch) -> 
     needs: list[Any] = []
     real = crossing_scan.steps_to_scan
 
-    def spy(events: Any, sol: Any, stopped: bool) -> Any:
-        need, kept = real(events, sol, stopped)
+    def spy(events: Any, sol: Any) -> Any:
+        need, kept = real(events, sol)
         needs.append(need)
         return need, kept
 
@@ -180,7 +186,7 @@ def test_offset_or_gated_events_make_every_step_scanned() -> None:
         ev.slots, ev.decided_by = object(), Robustness(("slot", 0))  # type: ignore[assignment]
         for name, value in change.items():
             setattr(ev, name, value)
-        assert crossing_scan.steps_to_scan([ev], run, True) == (None, [ev])
+        assert crossing_scan.steps_to_scan([ev], run) == (None, [ev])
 
 
 def test_robustness_signs_are_three_valued() -> None:
