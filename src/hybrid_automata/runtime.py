@@ -53,6 +53,9 @@ _IMPLICIT_RESIDUAL_TOL = 1e-9
 #: (``TypeError`` only for a complex value, see ``_call_plugin``).
 _PLUGIN_ERRORS: tuple[type[Exception], ...] = (ArithmeticError, ValueError, TypeError)
 
+#: A marker for "not looked up yet".
+_UNSET: Any = object()
+
 
 class CompiledExpression:
     """An :class:`Expression` with parameters substituted, callable on a :class:`Scope`.
@@ -139,6 +142,7 @@ class CompiledLocation:
         )
         self._explicit: dict[str, CompiledExpression] = {}
         self._implicit = loc.implicit
+        self._direct: dict[tuple[str, ...], Any] = {}  # external_values' fast path per names
         self._implicit_res: list[CompiledExpression] | None = None
         self._implicit_guess: FloatArray = (
             np.array(loc.implicit.guess, dtype=float) if loc.implicit is not None else np.zeros(0)
@@ -187,15 +191,41 @@ class CompiledLocation:
             value = call()
             return value if isinstance(value, np.ndarray | list | tuple) else float(value)
         except _PLUGIN_ERRORS as exc:
-            if isinstance(exc, TypeError) and "complex" not in str(exc):
+            err = self._plugin_error(what, exc, scope.t)
+            if err is exc:
                 raise
-            point = describe_point(scope.t, [])
-            raise EvaluationError(
-                f"location {self.name!r}: {what} cannot be evaluated at {point}: {type(exc).__name__}: {exc}",
-                expression=what,
-                t=scope.t,
-                reason=type(exc).__name__,
-            ) from exc
+            raise err from exc
+
+    def _plugin_error(self, what: str, exc: Exception, t: float) -> Exception:
+        """The EvaluationError for a plug-in callable's arithmetic failure at time ``t`` (a
+        TypeError that is not about complex numbers is a bug: it is returned unchanged)."""
+        if isinstance(exc, TypeError) and "complex" not in str(exc):
+            return exc
+        point = describe_point(t, [])
+        return EvaluationError(
+            f"location {self.name!r}: {what} cannot be evaluated at {point}: {type(exc).__name__}: {exc}",
+            expression=what,
+            t=t,
+            reason=type(exc).__name__,
+        )
+
+    def _direct_signals(self, names: tuple[str, ...]) -> list[tuple[str, Callable[..., float]]] | None:
+        """``(what, fn)`` per name when every name is a plain plug-in signal here (no explicit
+        or plug-in algebraic variable, implicit unknown or input of that name), else ``None``."""
+        out = []
+        for name in names:
+            fn = self.owner.signals.get(name)
+            shadowed = (
+                name in self._explicit_exprs
+                or name in self.owner.inputs
+                or name in self.owner.var_index
+                or (self._callable_alg is not None and name in self._callable_alg.names)
+                or (self._implicit is not None and name in self._implicit.unknowns)
+            )
+            if fn is None or shadowed or name == "t":
+                return None
+            out.append((f"signal {name!r}", fn))
+        return out
 
     def _solve_implicit(self, scope: Scope) -> None:
         assert self._implicit is not None
@@ -274,9 +304,24 @@ class CompiledLocation:
 
     def external_values(self, names: tuple[str, ...], t: float, y: FloatArray) -> list[float]:
         """Values of ``names`` (signals, plug-in or implicit algebraic variables, callable
-        inputs) at one point, each plug-in callable called once."""
-        scope = Scope(self, t, y)
-        return [scope.get(n) for n in names]
+        inputs) at one point, each plug-in callable called once. When all are plain signals
+        they are called directly, without a :class:`Scope` (same values, same errors)."""
+        direct = self._direct.get(names, _UNSET)
+        if direct is _UNSET:
+            direct = self._direct[names] = self._direct_signals(names)
+        if direct is None:
+            scope = Scope(self, t, y)
+            return [scope.get(n) for n in names]
+        out = []
+        for what, fn in direct:
+            try:
+                out.append(float(fn(t, y, self.name)))
+            except _PLUGIN_ERRORS as exc:
+                err = self._plugin_error(what, exc, t)
+                if err is exc:
+                    raise
+                raise err from exc
+        return out
 
     # -- activities -----------------------------------------------------------------------
     def flow(self, t: float, y: FloatArray) -> FloatArray:

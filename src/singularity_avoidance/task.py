@@ -15,6 +15,7 @@ coordinate's initial value to ``target``.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
@@ -133,15 +134,31 @@ class EndEffectorTask:
 
     def pose_and_rate(self, t: float) -> tuple[list[float], list[float]]:
         """``(ξ_d, ξ̇_d)`` at ``t`` as float lists: :meth:`evaluate` without numpy, for the
-        simulation's hot path (same sums in the same order, so the same floats)."""
+        simulation's hot path. :func:`profile`'s expressions are inlined (without the second
+        derivative): the same sums in the same order, so the same floats."""
         p = list(self.xi0)
         v = [0.0, 0.0, 0.0]
-        for m in self.moves:
-            span = m.end - m.start
-            f, df, _ = profile(m.profile, (t - m.start) / span)
-            p[m.coordinate] += m.displacement * f
-            v[m.coordinate] += m.displacement * df / span
+        for k, start, span, d, quintic in self._hot_moves:
+            s = (t - start) / span
+            if s <= 0.0:
+                f = df = 0.0
+            elif s >= 1.0:
+                f, df = 1.0, 0.0
+            elif quintic:
+                f, df = s**3 * (10 - 15 * s + 6 * s * s), 30 * s * s * (1 - s) ** 2
+            else:
+                f, df = 3 * s * s - 2 * s**3, 6 * s * (1 - s)
+            p[k] += d * f
+            v[k] += d * df / span
         return p, v
+
+    @functools.cached_property
+    def _hot_moves(self) -> tuple[tuple[int, float, float, float, bool], ...]:
+        """Per move: coordinate, start, span, displacement and whether the profile is quintic."""
+        return tuple(
+            (m.coordinate, m.start, m.end - m.start, m.displacement, m.profile == "quintic")
+            for m in self.moves
+        )
 
     @property
     def knots(self) -> tuple[float, ...]:

@@ -537,3 +537,37 @@ def test_a_failing_signal_grid_falls_back_to_the_points(grid: Callable[..., np.n
     assert point_calls[0] == 5
     np.testing.assert_allclose(values[cl.atom_slot(condition_atoms(parse_condition("s >= 0.5"))[0])],
                                np.sin(3 * Y[0]) ** 2 - 0.5, rtol=0, atol=1e-15)
+
+
+def test_external_values_call_plain_signals_directly_with_the_same_errors() -> None:
+    calls = [0]
+    cl = CompiledAutomaton(_with_grid_signal(None, calls)).locations["fall"]  # type: ignore[arg-type]
+    y = np.array([0.3, -0.2])
+    assert cl.external_values(("s",), 0.5, y) == pytest.approx([np.sin(0.9) ** 2], rel=1e-15)
+    assert cl._direct[("s",)] is not None  # the fast path was taken
+    P, C = parse_expression, parse_condition
+
+    def failing(exc: Exception) -> CompiledLocation:
+        def fn(t: float, y: np.ndarray, loc: str) -> float:
+            raise exc
+
+        m = HybridAutomaton(
+            name="bad", variables=("x",), locations=(Location("a", {"x": P("1")}, invariant=C("s <= 1")),),
+            edges=(), initial_location="a", initial_state={"x": 0.0}, signals=(Signal("s", fn),),
+        )
+        return CompiledAutomaton(m).locations["a"]
+
+    message = r"signal 's' cannot be evaluated at t=0\.25.*ZeroDivisionError"
+    with pytest.raises(EvaluationError, match=message):
+        failing(ZeroDivisionError("boom")).external_values(("s",), 0.25, np.array([0.0]))
+    with pytest.raises(TypeError, match="a plug-in bug"):  # not an arithmetic failure: not wrapped
+        failing(TypeError("a plug-in bug")).external_values(("s",), 0.25, np.array([0.0]))
+
+
+def test_names_that_are_not_plain_signals_go_through_the_scope() -> None:
+    calls = [0]
+    cl = CompiledAutomaton(rich_automaton(calls)).locations["a"]
+    ext = ("s", "u", "q")  # a signal, a callable input, an implicit unknown
+    values = cl.external_values(ext, 0.5, np.array([0.4, 0.1]))
+    assert cl._direct[ext] is None
+    assert values[0] == pytest.approx(0.4 * 0.1 + 0.5) and values[1] == pytest.approx(0.25)

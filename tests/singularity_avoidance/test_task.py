@@ -120,3 +120,21 @@ def test_scaled_task_and_knots() -> None:
 def test_invalid_moves_are_rejected(move: dict[str, object], message: str) -> None:
     with pytest.raises(ValidationError, match=message):
         MoveSpec.model_validate(move)
+
+
+@pytest.mark.parametrize("kind", ["quintic", "cubic"])
+def test_hot_path_pose_and_rate_equal_evaluate_bit_for_bit(kind: str) -> None:
+    spec = TaskSpec.model_validate({
+        "duration": 25.0,
+        "moves": [
+            {"coordinate": "xe", "displacement": 2.0, "start": 0.0, "end": 10.0, "profile": kind},
+            {"coordinate": "ye", "displacement": -1.5, "start": 12.5, "end": 22.5, "profile": kind},
+            {"coordinate": "xe", "displacement": 0.3, "start": 5.0, "end": 7.0, "profile": kind},
+        ],
+    })
+    task = EndEffectorTask.from_spec(spec, XI0)
+    times = np.concatenate([np.linspace(-1.0, 26.0, 541), [0.0, 5.0, 7.0, 10.0, 12.5, 22.5, 25.0]])
+    for t in times:
+        p, v = task.pose_and_rate(float(t))
+        want_p, want_v, _ = task.evaluate(float(t))
+        assert p == want_p.tolist() and v == want_v.tolist()
