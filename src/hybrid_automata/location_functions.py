@@ -13,6 +13,7 @@ variables are *externals*, evaluated once per point through a
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
@@ -32,10 +33,21 @@ if TYPE_CHECKING:
 __all__ = ["LocationFunctions"]
 
 
+@functools.lru_cache(maxsize=4096)
 def _normal_form(sym: sympy.Expr) -> sympy.Expr:
     """``sym`` with its numbers as floats (exponents kept), so that ``x - 2`` and ``x - high``
-    with ``high = 2.0`` compare equal."""
+    with ``high = 2.0`` compare equal. Cached per process: every simulation of a campaign
+    builds its locations again from the same expressions."""
     return sympy.nfloat(sym, exponent=False)
+
+
+@functools.lru_cache(maxsize=4096)
+def _band_scale(sym: sympy.Expr) -> sympy.Expr:
+    """``sum_a |ds/da| * (1 + |a|)`` over the names ``a`` of ``s`` (see
+    :mod:`hybrid_automata.boundary`); cached per process like :func:`_normal_form`."""
+    terms = [sympy.Abs(sympy.diff(sym, a)) * (1 + sympy.Abs(a)) for a in sorted(sym.free_symbols, key=str)]
+    total = sympy.Add(*terms) if terms else sympy.Integer(0)
+    return total.replace(sympy.DiracDelta, lambda *_: sympy.Integer(0))
 
 
 class LocationFunctions:
@@ -142,15 +154,10 @@ class LocationFunctions:
         :mod:`hybrid_automata.boundary`), or ``None`` when sympy cannot differentiate one."""
         if self._scales_fn is None and not self._scales_failed:
             try:
-                outputs = []
-                for atom, sym in zip(self.atoms, self._atom_syms, strict=True):
-                    terms = [
-                        sympy.Abs(sympy.diff(sym, a)) * (1 + sympy.Abs(a))
-                        for a in sorted(sym.free_symbols, key=str)
-                    ]
-                    total = sympy.Add(*terms) if terms else sympy.Integer(0)
-                    total = total.replace(sympy.DiracDelta, lambda *_: sympy.Integer(0))
-                    outputs.append(Output(f"scale of {atom.text!r}", atom.text, total))
+                outputs = [
+                    Output(f"scale of {atom.text!r}", atom.text, _band_scale(sym))
+                    for atom, sym in zip(self.atoms, self._atom_syms, strict=True)
+                ]
                 self._scales_fn = self.vector(outputs)
             except Exception:  # sympy may refuse to differentiate: per-atom fallback
                 self._scales_failed = True
