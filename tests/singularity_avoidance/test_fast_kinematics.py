@@ -118,12 +118,7 @@ def test_automaton_joint_rates_equal_the_davies_oracle(
     SVD check, ``numpy.linalg.solve``) with the primaries on their quintics and the CLIK
     end-effector rates, on random chains and secondary sets."""
     chain, q = case
-    secondary = data.draw(st.sampled_from(list(combinations(chain.names, 3))))
-    try:
-        cs = _case_study(chain, secondary)
-    except SingularSecondaryError:
-        assume(False)
-    dyn = AvoidanceDynamics(cs)
+    secondary, cs, dyn = _random_state(chain, data)
     plans = np.zeros(6 * chain.n)
     for j in range(chain.n):  # t0, p0, v0, a0, pf, T (T > 0)
         t0, p0, v0, a0, pf, T = (plan_values * 2)[(4 * j) % 24: (4 * j) % 24 + 6]
@@ -141,6 +136,19 @@ def test_automaton_joint_rates_equal_the_davies_oracle(
     scale = 1.0 + float(np.max(np.abs(expected)))  # both solvers err by ~ cond(Ns) x eps
     np.testing.assert_allclose(got, expected, rtol=0, atol=TOL * scale * cond)
     assert not got.flags.writeable  # the memoised array cannot be changed by a caller
+
+
+def _random_state(
+    chain: PlanarChain, data: st.DataObject
+) -> tuple[tuple[str, ...], CaseStudy, AvoidanceDynamics]:
+    """A random secondary set of ``chain`` (nonsingular at its initial posture) as state
+    ``s`` of a one-state case study, and its dynamics."""
+    secondary = data.draw(st.sampled_from(list(combinations(chain.names, 3))))
+    try:
+        cs = _case_study(chain, secondary)
+    except SingularSecondaryError:
+        assume(False)
+    return secondary, cs, AvoidanceDynamics(cs)
 
 
 def test_singular_state_names_the_state_and_posture() -> None:
@@ -176,12 +184,7 @@ def test_signal_grids_equal_their_point_functions(
     the point function's value at each column: the same operations, so the same floats up
     to numpy's elementwise sin/cos."""
     chain, q = case
-    secondary = data.draw(st.sampled_from(list(combinations(chain.names, 3))))
-    try:
-        cs = _case_study(chain, secondary)
-    except SingularSecondaryError:
-        assume(False)
-    dyn = AvoidanceDynamics(cs)
+    _, _, dyn = _random_state(chain, data)
     n, N = chain.n, 5
     ts = np.linspace(0.0, 3.0, N)
     Q = q[:, None] + np.linspace(-0.3, 0.3, N)[None, :] * (1 + np.arange(n))[:, None] / n
