@@ -132,6 +132,8 @@ class PiecewiseDense:
             i = max(bisect.bisect_left(self._starts, t) - 1, 0)
             return np.asarray(self._pieces[i](t), dtype=float)
         ts = np.asarray(t, dtype=float)
+        if len(self._pieces) == 1:  # the usual case: one solver call for the segment
+            return _values(self._pieces[0], ts)
         which = np.maximum(np.searchsorted(self._starts, ts, side="left") - 1, 0)
         parts = {int(i): _values(self._pieces[int(i)], ts[which == i]) for i in np.unique(which)}
         first = next(iter(parts.values()))
