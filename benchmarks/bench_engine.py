@@ -16,7 +16,8 @@ the ratio project / hand loop and the RHS evaluations of each (the project's cou
 side). Both runs must give the same jump times to 1e-6, or the benchmark stops.
 
 Run: ``python benchmarks/bench_engine.py [--repeat 7] [--quick]``; ``--per-call`` instead
-times one evaluation of a location's flow and of all its atoms against the loop's RHS.
+times one evaluation of a location's flow and of all its atoms against the loop's RHS;
+``--split`` shows where a project run's time goes (solver loop, scan, segment events, rest).
 """
 
 from __future__ import annotations
@@ -344,6 +345,49 @@ def _per_call_case(case: Case) -> tuple[float, float, int, float]:
     )
 
 
+def split(quick: bool, runs: int = 50) -> None:
+    """Where a run's wall time goes: the solver loop with its event roots
+    (``stepping.integrate_flow``), the missed-crossing scan, building a segment's events,
+    and the rest (the discrete phase at each jump, recording, setup); timers wrapped
+    around the simulator's calls of each, ``runs`` runs per system."""
+    import hybrid_automata.simulate as sim_module
+
+    names = ("integrate_flow", "first_hidden_crossing", "segment_events")
+    print("| system | ms/run | integrate_flow | scan | segment_events | rest |")
+    print("|---|---|---|---|---|---|")
+    real = {n: getattr(sim_module, n) for n in names}
+    spent = dict.fromkeys(names, 0.0)
+
+    def timed(name: str) -> Callable[..., object]:
+        fn = real[name]
+
+        def wrapper(*a: object, **k: object) -> object:
+            t0 = time.perf_counter()
+            try:
+                return fn(*a, **k)
+            finally:
+                spent[name] += time.perf_counter() - t0
+
+        return wrapper
+
+    for case in cases(quick):
+        for n in names:
+            setattr(sim_module, n, timed(n))
+        try:
+            simulate(case.automaton, case.options)
+            spent.update(dict.fromkeys(names, 0.0))
+            t0 = time.perf_counter()
+            for _ in range(runs):
+                simulate(case.automaton, case.options)
+            total = (time.perf_counter() - t0) / runs * 1e3
+        finally:
+            for n in names:
+                setattr(sim_module, n, real[n])
+        parts = [spent[n] / runs * 1e3 for n in names]
+        print(f"| {case.name} | {total:.2f} | " + " | ".join(f"{p:.2f}" for p in parts)
+              + f" | {total - sum(parts):.2f} |", flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -351,6 +395,7 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=7, help="interleaved runs per system (default 7)")
     parser.add_argument("--quick", action="store_true", help="3 repeats, N-chain with N = 2, 8 only")
     parser.add_argument("--per-call", action="store_true", help="cost of one flow / atoms evaluation instead")
+    parser.add_argument("--split", action="store_true", help="where a project run's time goes instead")
     args = parser.parse_args()
     repeat = 3 if args.quick else max(1, args.repeat)
     print(
@@ -360,6 +405,9 @@ def main() -> None:
     )
     if args.per_call:
         per_call(args.quick)
+        return
+    if args.split:
+        split(args.quick)
         return
     print(
         "| system | method, rtol, atol | jumps | hand loop (ms/run) | project (ms/run) | ratio "
