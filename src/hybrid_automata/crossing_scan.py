@@ -10,6 +10,7 @@ Brent's method on the dense output.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from collections.abc import Sequence
@@ -163,17 +164,22 @@ def sample_steps(sol: Any, k: int, steps: np.ndarray | None = None) -> tuple[np.
             return None
         grid = np.unique(np.concatenate([np.linspace(lo, hi, k + 1) for lo, hi in spans]))
         return grid, np.asarray(sol.sol(grid), dtype=float)
-    frac = np.linspace(0.0, 1.0, k + 1)
+    frac = _fractions(k)
     times = a[:, None] + (b - a)[:, None] * frac[None, :]
     times[:, -1] = b  # exact step ends
     # Per step rather than per point (dense_output.solution_values): the samples of a step share
     # its Q, so one batched product serves them all (gathering Q per point cost 8 % at N = 128).
+    # The samples sit at the same fractions x of every full step, so the powers [x, x^2, ...]
+    # are one constant matrix; a step cut short (at the root that ends the segment) spans
+    # only part of its interpolant and gets its own.
     stack = rk_stack(sol.sol)
     if stack is not None and len(stack[1]) == len(a):
         _, h, Q, y_old = stack
-        x = (times - a[:, None]) / h[:, None]  # (m, k + 1)
-        powers = np.cumprod(np.repeat(x[:, :, None], Q.shape[2], axis=2), axis=2)  # (m, k+1, order+1)
-        states = y_old[:, :, None] + h[:, None, None] * np.matmul(Q, powers.transpose(0, 2, 1))
+        states = y_old[:, :, None] + h[:, None, None] * np.matmul(Q, _powers(k, Q.shape[2]))
+        for j in np.flatnonzero(b - a != h):
+            x = (times[j] - a[j]) / h[j]
+            own = np.cumprod(np.repeat(x[None, :], Q.shape[2], axis=0), axis=0)
+            states[j] = y_old[j][:, None] + h[j] * (Q[j] @ own)
         ends = np.asarray(sol.y, dtype=float)
         states[:, :, 0] = ends[:, :-1].T  # the solver's own points, bit for bit (the event
         states[:, :, -1] = ends[:, 1:].T  # functions were evaluated there already)
@@ -185,6 +191,22 @@ def sample_steps(sol: Any, k: int, steps: np.ndarray | None = None) -> tuple[np.
         return grid, flat
     grid = np.concatenate([times[:, :-1].ravel(), b[-1:]])
     return grid, np.asarray(sol.sol(grid), dtype=float)
+
+
+@functools.cache
+def _fractions(k: int) -> np.ndarray:
+    """``k + 1`` equally spaced fractions of a step, 0 to 1 (read-only)."""
+    frac = np.linspace(0.0, 1.0, k + 1)
+    frac.flags.writeable = False
+    return frac
+
+
+@functools.cache
+def _powers(k: int, order: int) -> np.ndarray:
+    """``[x, x^2, ..., x^order]`` at :func:`_fractions`, shape (order, k + 1) (read-only)."""
+    out = np.cumprod(np.repeat(_fractions(k)[None, :], order, axis=0), axis=0)
+    out.flags.writeable = False
+    return out
 
 
 def _sample_some(sol: Any, k: int, which: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

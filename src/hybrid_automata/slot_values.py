@@ -110,7 +110,7 @@ class SlotValues:
                 continue
             a = self.atoms[i]
             if scales is None and view is None:
-                psi = list(raw)
+                psi = list(raw)  # a copy, also when nothing rests: the band work is remembered
                 scales = self._loc.functions.scale_list(t, y)
                 if scales is None:
                     view = self._probe(t, y, self._tangent(t))

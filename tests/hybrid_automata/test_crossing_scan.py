@@ -198,3 +198,21 @@ def test_robustness_signs_are_three_valued() -> None:
     np.testing.assert_array_equal(Robustness(("band", 0, 1e-9)).signs(signs), [0.0] * 4)
     capped = Robustness(("min", [("slot", 0), ("const", -2.0)]))
     np.testing.assert_array_equal(capped.signs(signs), [-1.0] * 4)
+
+
+@pytest.mark.parametrize("method", ["RK23", "RK45", "DOP853", "Radau"])
+def test_samples_are_the_dense_output_also_on_a_step_cut_at_a_root(method: str) -> None:
+    def stop(t: float, y: np.ndarray) -> float:
+        return float(y[0] - 0.3)
+
+    stop.direction = -1.0  # type: ignore[attr-defined]
+    run = integrate_flow(
+        lambda t, y: np.array([y[1], -y[0]]), 0.0, np.array([1.0, 0.0]), 6.0,
+        method=method, events=[stop], rtol=1e-8, atol=1e-10, max_step=0.7,
+    )
+    assert run.status == 1 and run.sol is not None
+    assert run.t[-1] < run.sol.interpolants[-1].t  # the last step is cut at the root
+    grid, states = crossing_scan.sample_steps(run, 8)
+    np.testing.assert_allclose(states, run.sol(grid), rtol=0, atol=1e-13)
+    np.testing.assert_array_equal(states[:, -1], run.y[:, -1])  # the solver's own points
+    assert grid[-1] == run.t[-1]
