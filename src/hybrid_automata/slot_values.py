@@ -54,6 +54,9 @@ class SlotValues:
                 self.atoms.append(atom)
         self._loc = loc
         self._columns = [loc.atom_slot(a) for a in self.atoms]
+        #: The slots are the location's atoms in its own order (the usual case): a row of
+        #: atom values is the slot values as it is (read, never modified).
+        self._same_order = self._columns == list(range(len(loc.atoms)))
         self._probe = probe
         self._cap = _BAND_CAP * event_tol
         self._event_tol = event_tol
@@ -90,7 +93,7 @@ class SlotValues:
             row = self._loc.functions.atom_list(t, y)
         except (HybridAutomatonError, ArithmeticError, ValueError, TypeError) as exc:
             raise BoundaryError(f"location {self._loc.name!r}: {exc}") from None
-        return [row[c] for c in self._columns]
+        return row if self._same_order else [row[c] for c in self._columns]
 
     def _rest(self, t: float, y: np.ndarray, raw: list[float]) -> list[float]:
         """``psi`` from ``raw`` at one point. An atom's band is computed only when ``|s|`` is
