@@ -10,9 +10,10 @@ variables, callable inputs, implicit algebraic variables) are evaluated once per
 passed in. Locations are compiled lazily: :attr:`CompiledAutomaton.locations` compiles a
 location the first time it is looked up.
 
-A :class:`Scope` resolves names one at a time at a point ``(t, y)`` of one location, lazily and
-with caching; it serves the per-expression paths (``value``, ``holds``, ``signal_value``,
-implicit equations) and the externals of the compiled functions.
+A :class:`~hybrid_automata.scope.Scope` resolves names one at a time at a point ``(t, y)`` of
+one location, lazily and with caching; it serves the per-expression paths (``value``,
+``holds``, ``signal_value``, implicit equations). The externals of the compiled functions
+come from :mod:`hybrid_automata.externals`.
 
 Arithmetic failures (division by zero, overflow, ``log`` of a negative number, ``acos(2)``,
 complex or ``nan`` results where a condition needs a sign) raise
@@ -21,7 +22,6 @@ complex or ``nan`` results where a condition needs a sign) raise
 
 from __future__ import annotations
 
-import contextlib
 import math
 from collections.abc import Callable, Iterator, Mapping
 from typing import Any
@@ -30,9 +30,10 @@ import numpy as np
 import scipy.optimize
 import sympy
 
-from .codegen import Output, VectorFunction, compile_vector, describe_point
+from .codegen import Output, VectorFunction
 from .errors import EvaluationError, SimulationError
 from .expressions import Atom, Condition, Expression, condition_atoms, evaluate_condition
+from .externals import ExternalValues
 from .location_functions import LocationFunctions
 from .model import (
     CallableAlgebraic,
@@ -43,81 +44,13 @@ from .model import (
     HybridAutomaton,
     Location,
 )
+from .scope import CompiledExpression, Scope
 
 __all__ = ["CompiledAutomaton", "CompiledExpression", "CompiledLocation", "LazyLocations", "Scope"]
 
 #: Largest residual |g_i(t, x, z)| accepted as a solution of implicit algebraic equations.
 _IMPLICIT_RESIDUAL_TOL = 1e-9
 
-#: Errors a plug-in callable (signal, algebraic variables) may raise on a bad point
-#: (``TypeError`` only for a complex value, see ``_call_plugin``).
-_PLUGIN_ERRORS: tuple[type[Exception], ...] = (ArithmeticError, ValueError, TypeError)
-
-#: A marker for "not looked up yet".
-_UNSET: Any = object()
-
-
-class CompiledExpression:
-    """An :class:`Expression` with parameters substituted, callable on a :class:`Scope`.
-
-    Calling the object evaluates it at one point with real-valued ``math`` semantics and
-    raises :class:`~hybrid_automata.errors.EvaluationError` on an arithmetic failure; the
-    result may still be ``nan`` (e.g. ``inf - inf``): callers that need a sign check it.
-    ``fn`` is the numpy version (the values of ``args`` positionally, floats or arrays)."""
-
-    __slots__ = ("_fn", "_scalar", "_sym", "args", "constant", "text")
-
-    def __init__(self, expr: Expression, parameters: Mapping[str, float]) -> None:
-        self.text = expr.text
-        self._sym = expr.substitute(parameters)
-        self.args: tuple[str, ...] = tuple(sorted(str(s) for s in self._sym.free_symbols))
-        self._fn: Callable[..., Any] | None = None
-        self._scalar = compile_vector([Output("expression", expr.text, self._sym)], self.args)
-        self.constant: float | None = None
-        if not self.args:
-            with contextlib.suppress(EvaluationError):  # raised again where it is evaluated
-                self.constant = self.at(0.0, [])
-
-    @property
-    def fn(self) -> Callable[..., Any]:
-        if self._fn is None:
-            self._fn = sympy.lambdify(
-                [sympy.Symbol(a, real=True) for a in self.args], self._sym, modules=["numpy"], dummify=True
-            )
-        return self._fn
-
-    def __call__(self, scope: Scope) -> float:
-        if self.constant is not None:
-            return self.constant
-        return self.at(scope.t, [scope.get(a) for a in self.args])
-
-    def at(self, t: float, values: list[float]) -> float:
-        """Value for the values of :attr:`args` (in order; ``t`` among them if used)."""
-        return float(self._scalar.point(t, values, [])[0])
-
-
-class Scope:
-    """Values of names at one point ``(t, y)`` of one location, computed on demand."""
-
-    __slots__ = ("_cache", "loc", "t", "y")
-
-    def __init__(self, loc: CompiledLocation, t: float, y: FloatArray) -> None:
-        self.loc = loc
-        self.t = t
-        self.y = y
-        self._cache: dict[str, float] = {}
-
-    def get(self, name: str) -> float:
-        if name == "t":
-            return self.t
-        idx = self.loc.owner.var_index.get(name)
-        if idx is not None:
-            return float(self.y[idx])
-        if name in self._cache:
-            return self._cache[name]
-        value = self.loc.resolve(name, self)
-        self._cache[name] = value
-        return value
 
 
 class CompiledLocation:
@@ -142,7 +75,8 @@ class CompiledLocation:
         )
         self._explicit: dict[str, CompiledExpression] = {}
         self._implicit = loc.implicit
-        self._direct: dict[tuple[str, ...], Any] = {}  # external_values' fast path per names
+        #: Plug-in signals, algebraic variables and callable inputs at a point or over a grid.
+        self.externals = ExternalValues(self)
         self._implicit_res: list[CompiledExpression] | None = None
         self._implicit_guess: FloatArray = (
             np.array(loc.implicit.guess, dtype=float) if loc.implicit is not None else np.zeros(0)
@@ -187,45 +121,19 @@ class CompiledLocation:
 
     def _call_plugin(self, what: str, call: Callable[[], Any], scope: Scope) -> Any:
         """Call a plug-in callable; its arithmetic failures become an EvaluationError."""
-        try:
-            value = call()
-            return value if isinstance(value, np.ndarray | list | tuple) else float(value)
-        except _PLUGIN_ERRORS as exc:
-            err = self._plugin_error(what, exc, scope.t)
-            if err is exc:
-                raise
-            raise err from exc
+        return self.externals.call(what, call, scope.t)
 
-    def _plugin_error(self, what: str, exc: Exception, t: float) -> Exception:
-        """The EvaluationError for a plug-in callable's arithmetic failure at time ``t`` (a
-        TypeError that is not about complex numbers is a bug: it is returned unchanged)."""
-        if isinstance(exc, TypeError) and "complex" not in str(exc):
-            return exc
-        point = describe_point(t, [])
-        return EvaluationError(
-            f"location {self.name!r}: {what} cannot be evaluated at {point}: {type(exc).__name__}: {exc}",
-            expression=what,
-            t=t,
-            reason=type(exc).__name__,
-        )
+    def signal_grid(self, name: str, ts: FloatArray, Y: FloatArray) -> FloatArray | None:
+        """:meth:`~hybrid_automata.externals.ExternalValues.signal_grid`."""
+        return self.externals.signal_grid(name, ts, Y)
 
-    def _direct_signals(self, names: tuple[str, ...]) -> list[tuple[str, Callable[..., float]]] | None:
-        """``(what, fn)`` per name when every name is a plain plug-in signal here (no explicit
-        or plug-in algebraic variable, implicit unknown or input of that name), else ``None``."""
-        out = []
-        for name in names:
-            fn = self.owner.signals.get(name)
-            shadowed = (
-                name in self._explicit_exprs
-                or name in self.owner.inputs
-                or name in self.owner.var_index
-                or (self._callable_alg is not None and name in self._callable_alg.names)
-                or (self._implicit is not None and name in self._implicit.unknowns)
-            )
-            if fn is None or shadowed or name == "t":
-                return None
-            out.append((f"signal {name!r}", fn))
-        return out
+    def external_grid(self, names: tuple[str, ...], ts: FloatArray, Y: FloatArray) -> list[FloatArray]:
+        """:meth:`~hybrid_automata.externals.ExternalValues.grid`."""
+        return self.externals.grid(names, ts, Y)
+
+    def external_values(self, names: tuple[str, ...], t: float, y: FloatArray) -> list[float]:
+        """:meth:`~hybrid_automata.externals.ExternalValues.values`."""
+        return self.externals.values(names, t, y)
 
     def _solve_implicit(self, scope: Scope) -> None:
         assert self._implicit is not None
@@ -263,65 +171,6 @@ class CompiledLocation:
         self._implicit_guess = np.array(sol.x, dtype=float)
         for n, v in zip(unknowns, sol.x, strict=True):
             scope._cache[n] = float(v)
-
-    def signal_grid(self, name: str, ts: FloatArray, Y: FloatArray) -> FloatArray | None:
-        """Signal ``name`` over a grid (``ts`` (n,), ``Y`` (n_vars, n)) in one call of its
-        ``Signal.grid``, or ``None``: the name does not resolve to such a signal here, or the
-        call raised or gave a wrong shape or a non-finite value (then evaluate point by point,
-        which reports the error where it is)."""
-        fn = self.owner.signal_grids.get(name)
-        if fn is None or name in self._explicit_exprs or name in self.owner.inputs:
-            return None
-        if self._callable_alg is not None and name in self._callable_alg.names:
-            return None
-        if self._implicit is not None and name in self._implicit.unknowns:
-            return None
-        try:
-            values = np.asarray(fn(ts, Y, self.name), dtype=float)
-        except Exception:  # any failure: the point-by-point path reports it properly
-            return None
-        if values.shape != (len(ts),) or not np.isfinite(values).all():
-            return None
-        return values
-
-    def external_grid(self, names: tuple[str, ...], ts: FloatArray, Y: FloatArray) -> list[FloatArray]:
-        """Values of ``names`` over a grid: signals with a grid function in one call each
-        (:meth:`signal_grid`), the others point by point as :meth:`external_values`."""
-        found: dict[str, FloatArray] = {}
-        rest = []
-        for name in names:
-            values = self.signal_grid(name, ts, Y)
-            if values is None:
-                rest.append(name)
-            else:
-                found[name] = values
-        if rest:
-            cols = [self.external_values(tuple(rest), float(tt), np.ascontiguousarray(Y[:, j]))
-                    for j, tt in enumerate(ts)]
-            table = np.array(cols, dtype=float).reshape(len(ts), len(rest)).T
-            found.update(zip(rest, table, strict=True))
-        return [found[name] for name in names]
-
-    def external_values(self, names: tuple[str, ...], t: float, y: FloatArray) -> list[float]:
-        """Values of ``names`` (signals, plug-in or implicit algebraic variables, callable
-        inputs) at one point, each plug-in callable called once. When all are plain signals
-        they are called directly, without a :class:`Scope` (same values, same errors)."""
-        direct = self._direct.get(names, _UNSET)
-        if direct is _UNSET:
-            direct = self._direct[names] = self._direct_signals(names)
-        if direct is None:
-            scope = Scope(self, t, y)
-            return [scope.get(n) for n in names]
-        out = []
-        for what, fn in direct:
-            try:
-                out.append(float(fn(t, y, self.name)))
-            except _PLUGIN_ERRORS as exc:
-                err = self._plugin_error(what, exc, t)
-                if err is exc:
-                    raise
-                raise err from exc
-        return out
 
     # -- activities -----------------------------------------------------------------------
     def flow(self, t: float, y: FloatArray) -> FloatArray:
