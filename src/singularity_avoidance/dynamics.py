@@ -25,6 +25,7 @@ from .chain import PlanarChain
 from .config import AvoidanceSpec
 from .davies import DEFAULT_RTOL, SingularSecondaryError
 from .fast_kinematics import Column, FastChain, Pose, det3, solve3, virtual_columns
+from .signal_grids import SignalGrids
 from .states import KinematicState
 from .task import EndEffectorTask
 
@@ -60,22 +61,6 @@ def quintic_rate(t: float, t0: float, p0: float, v0: float, a0: float, pf: float
     c4 = (-30.0 * d + (16.0 * v0 + 3.0 * a0 * T) * T) / (2.0 * T**4)
     c5 = (12.0 * d - (6.0 * v0 + a0 * T) * T) / (2.0 * T**5)
     return v0 + tau * (a0 + tau * (3.0 * c3 + tau * (4.0 * c4 + tau * 5.0 * c5)))
-
-
-def quintic_rate_grid(
-    t: FloatArray, t0: FloatArray, p0: FloatArray, v0: FloatArray, a0: FloatArray, pf: FloatArray,
-    duration: FloatArray,
-) -> FloatArray:
-    """:func:`quintic_rate` over arrays (the same operations per element)."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        T = duration
-        tau = np.maximum(t - t0, 0.0)
-        d = pf - p0
-        c3 = (20.0 * d - (12.0 * v0 + 3.0 * a0 * T) * T) / (2.0 * T**3)
-        c4 = (-30.0 * d + (16.0 * v0 + 3.0 * a0 * T) * T) / (2.0 * T**4)
-        c5 = (12.0 * d - (6.0 * v0 + a0 * T) * T) / (2.0 * T**5)
-        rate = v0 + tau * (a0 + tau * (3.0 * c3 + tau * (4.0 * c4 + tau * 5.0 * c5)))
-    return np.where((t - t0 >= duration) | (duration <= 0.0), 0.0, rate)
 
 
 class RobotKinematics:
@@ -177,12 +162,6 @@ class CaseStudy:
         return self.types.get(state) == "type3"
 
 
-def _virtual_columns_grid(x_e: FloatArray, y_e: FloatArray) -> list[tuple[FloatArray, ...]]:
-    """:func:`~.fast_kinematics.virtual_columns` over arrays of end-effector positions."""
-    ones, zeros = np.ones_like(x_e), np.zeros_like(x_e)
-    return [(-ones, -y_e, x_e), (zeros, zeros, -ones), (zeros, -ones, zeros)]
-
-
 class AvoidanceDynamics:
     """Flows, signals and resets of the automaton, as closures over one case study."""
 
@@ -203,8 +182,6 @@ class AvoidanceDynamics:
         self.rtol = DEFAULT_RTOL
         self._rates_key: tuple[str, float, bytes] | None = None
         self._rates: FloatArray = np.zeros(self.n)
-        self._grid_key: tuple[str, bytes, bytes] | None = None
-        self._grid_rates: FloatArray = np.zeros((self.n, 0))
 
     # -- plan variables --------------------------------------------------------------------
     def plan_slice(self, j: int) -> slice:
@@ -263,50 +240,6 @@ class AvoidanceDynamics:
         self._rates_key, self._rates = key, out
         return out
 
-    def joint_rates_grid(self, state: str, ts: FloatArray, Y: FloatArray) -> FloatArray:
-        """:meth:`joint_rates` at many points (``ts`` (N,), ``Y`` (n_vars, N)): shape (n, N),
-        Cramer's rule per point, vectorised. Raises :class:`ValueError` where Ns is singular
-        (the signal then falls back to :meth:`joint_rates`, which reports the posture).
-        Memoised for the last grid (by content)."""
-        key = (state, ts.tobytes(), Y.tobytes())
-        if key == self._grid_key:
-            return self._grid_rates
-        n = self.n
-        (x_e, y_e, phi_e), cols = self.kin.fast.columns_grid(Y[:n])
-        cols = [*cols, *_virtual_columns_grid(x_e, y_e)]
-        rates = np.zeros((n, len(ts)))
-        for j in self.pri_idx[state]:
-            b = self.plan_base + 6 * j
-            rates[j] = quintic_rate_grid(ts, *Y[b : b + 6])
-        desired = [self.cs.task.pose_and_rate(float(t)) for t in ts]
-        xd, yd, phid = (np.array([d[0][k] for d in desired]) for k in range(3))
-        vx, vy, vphi = (np.array([d[1][k] for d in desired]) for k in range(3))
-        k = self.K
-        psi_virtual = (vphi + k * (phid - phi_e), vy + k * (yd - y_e), vx + k * (xd - x_e))
-        r = [np.zeros(len(ts)) for _ in range(3)]
-        for j in self.pri_idx[state]:
-            for m in range(3):
-                r[m] = r[m] - cols[j][m] * rates[j]
-        for v, w in enumerate(psi_virtual):
-            for m in range(3):
-                r[m] = r[m] - cols[n + v][m] * w
-        s0, s1, s2 = self.sec_idx[state]
-        a, b_, c = cols[s0], cols[s1], cols[s2]
-        det = det3(a, b_, c)
-        bound = np.sqrt(sum(u * u for u in a) * sum(u * u for u in b_) * sum(u * u for u in c))
-        if not (np.abs(det) > self.rtol * bound).all():
-            raise ValueError(f"Ns of {state!r} is singular at some point of the grid")
-        rr = tuple(r)
-        rates[s0], rates[s1], rates[s2] = det3(rr, b_, c) / det, det3(a, rr, c) / det, det3(a, b_, rr) / det
-        self._grid_key, self._grid_rates = key, rates
-        return rates
-
-    def gamma_grid(self, state: str, Y: FloatArray) -> FloatArray:
-        """:meth:`gamma` at many postures (``Y`` (n_vars, N))."""
-        _, cols = self.kin.fast.columns_grid(Y[: self.n])
-        i, j, k = self.sec_idx[state]
-        return np.abs(det3(cols[i], cols[j], cols[k])) / self.den[state]
-
     def flow(self, state: str) -> Callable[[float, FloatArray], FloatArray]:
         n = self.n
 
@@ -338,51 +271,28 @@ class AvoidanceDynamics:
         return abs(self.kin.det(self.sec_idx[state], q)) / self.den[state]
 
     def signals(self) -> list[Signal]:
-        """γ of every state, γ of the active one, end-effector pose and errors, joint rates."""
+        """γ of every state, γ of the active one, end-effector pose and errors, joint rates;
+        all but the desired poses also over a grid (:class:`~.signal_grids.SignalGrids`)."""
+        grids = SignalGrids(self)
         out: list[Signal] = []
         for s in self.cs.states:
             what = f"performance index γ of state {s} (eq. 7)"
-            out.append(Signal(f"gamma_{s}", self._gamma_signal(s), what, "1", grid=self._gamma_grid(s)))
+            out.append(Signal(f"gamma_{s}", self._gamma_signal(s), what, "1", grid=grids.gamma_of(s)))
         out.append(Signal("gamma_active", self._active_gamma, "γ of the active kinematic state", "1",
-                          grid=lambda ts, Y, loc: self.gamma_grid(loc, Y)))
+                          grid=grids.active_gamma))
         for k, coord in enumerate(("xe", "ye", "phie")):
             unit = "rad" if k == 2 else "m"
-            out.append(Signal(coord, self._pose_signal(k), f"end-effector {coord}", unit,
-                              grid=self._pose_grid(k)))
+            out.append(Signal(coord, self._pose_signal(k), f"end-effector {coord}", unit, grid=grids.pose(k)))
             out.append(Signal(f"{coord}_d", self._desired_signal(k), f"desired end-effector {coord}", unit))
         out.append(Signal("position_error", self._position_error, "‖(x_e, y_e)_d − (x_e, y_e)‖", "m",
-                          grid=self._position_error_grid))
+                          grid=grids.position_error))
         out.append(Signal("orientation_error", self._orientation_error, "|φ_e,d − φ_e|", "rad",
-                          grid=self._orientation_error_grid))
+                          grid=grids.orientation_error))
         for j, name in enumerate(self.names):
             unit = "rad/s" if self.cs.chain.is_revolute[j] else "m/s"
             what = f"rate of joint {name} in the active state"
-            out.append(Signal(f"qdot_{name}", self._rate_signal(j), what, unit, grid=self._rate_grid(j)))
+            out.append(Signal(f"qdot_{name}", self._rate_signal(j), what, unit, grid=grids.rate(j)))
         return out
-
-    # Grid versions (``Signal.grid``): the same quantities over many points in one call.
-    def _gamma_grid(self, state: str) -> Callable[[FloatArray, FloatArray, str], FloatArray]:
-        return lambda ts, Y, loc: self.gamma_grid(state, Y)
-
-    def _pose_grid(self, k: int) -> Callable[[FloatArray, FloatArray, str], FloatArray]:
-        return lambda ts, Y, loc: self.kin.fast.columns_grid(Y[: self.n])[0][k]
-
-    def _rate_grid(self, j: int) -> Callable[[FloatArray, FloatArray, str], FloatArray]:
-        return lambda ts, Y, loc: self.joint_rates_grid(loc, ts, Y)[j]
-
-    def _desired_grid(self, ts: FloatArray) -> list[FloatArray]:
-        poses = [self.cs.task.pose_and_rate(float(t))[0] for t in ts]
-        return [np.array([p[k] for p in poses]) for k in range(3)]
-
-    def _position_error_grid(self, ts: FloatArray, Y: FloatArray, loc: str) -> FloatArray:
-        xd, yd, _ = self._desired_grid(ts)
-        (x_e, y_e, _), _ = self.kin.fast.columns_grid(Y[: self.n])
-        return np.hypot(xd - x_e, yd - y_e)
-
-    def _orientation_error_grid(self, ts: FloatArray, Y: FloatArray, loc: str) -> FloatArray:
-        _, _, phid = self._desired_grid(ts)
-        (_, _, phi_e), _ = self.kin.fast.columns_grid(Y[: self.n])
-        return np.abs(phid - phi_e)
 
     def _gamma_signal(self, state: str) -> Callable[[float, FloatArray, str], float]:
         return lambda t, y, loc: self.gamma(state, y[: self.n])
