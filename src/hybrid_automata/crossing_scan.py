@@ -169,22 +169,11 @@ def sample_steps(sol: Any, k: int, steps: np.ndarray | None = None) -> tuple[np.
     times[:, -1] = b  # exact step ends
     # Per step rather than per point (dense_output.solution_values): the samples of a step share
     # its Q, so one batched product serves them all (gathering Q per point cost 8 % at N = 128).
-    # The samples sit at the same fractions x of every full step, so the powers [x, x^2, ...]
-    # are one constant matrix; a step cut short (at the root that ends the segment) spans
-    # only part of its interpolant and gets its own.
     stack = rk_stack(sol.sol)
     if stack is not None and len(stack[1]) == len(a):
-        _, h, Q, y_old = stack
-        states = y_old[:, :, None] + h[:, None, None] * np.matmul(Q, _powers(k, Q.shape[2]))
-        for j in np.flatnonzero(b - a != h):
-            x = (times[j] - a[j]) / h[j]
-            own = np.cumprod(np.repeat(x[None, :], Q.shape[2], axis=0), axis=0)
-            states[j] = y_old[j][:, None] + h[j] * (Q[j] @ own)
-        ends = np.asarray(sol.y, dtype=float)
-        states[:, :, 0] = ends[:, :-1].T  # the solver's own points, bit for bit (the event
-        states[:, :, -1] = ends[:, 1:].T  # functions were evaluated there already)
+        states = _rk_states(stack, np.arange(len(a)), times, a, b, k, np.asarray(sol.y, dtype=float))
         grid = np.concatenate([times[:, :-1].ravel(), b[-1:]])
-        n_vars = y_old.shape[1]
+        n_vars = states.shape[1]
         flat = np.concatenate(
             [states[:, :, :-1].transpose(1, 0, 2).reshape(n_vars, -1), states[-1, :, -1:]], axis=1
         )
@@ -209,27 +198,43 @@ def _powers(k: int, order: int) -> np.ndarray:
     return out
 
 
+def _rk_states(
+    stack: tuple[np.ndarray, ...], which: np.ndarray, times: np.ndarray, a: np.ndarray, b: np.ndarray,
+    k: int, ends: np.ndarray,
+) -> np.ndarray:
+    """States (m, n_vars, k + 1) of the RK steps ``which`` (an :func:`rk_stack`) at ``times``
+    (their ``k + 1`` samples, from ``a`` to ``b``). The samples sit at the same fractions of
+    every full step, so the powers ``[x, x^2, ...]`` are one constant matrix; a step cut short
+    (at the root that ends the segment) spans part of its interpolant and gets its own. The
+    step ends are the solver's own points ``ends`` (n_vars, steps + 1), bit for bit: the event
+    functions were evaluated there already."""
+    _, h, Q, y_old = (part[which] for part in stack)
+    states = y_old[:, :, None] + h[:, None, None] * np.matmul(Q, _powers(k, Q.shape[2]))
+    for j in np.flatnonzero(b - a != h):
+        x = (times[j] - a[j]) / h[j]
+        own = np.cumprod(np.repeat(x[None, :], Q.shape[2], axis=0), axis=0)
+        states[j] = y_old[j][:, None] + h[j] * (Q[j] @ own)
+    states[:, :, 0] = ends[:, which].T
+    states[:, :, -1] = ends[:, which + 1].T
+    return states
+
+
 def _sample_some(sol: Any, k: int, which: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``k + 1`` samples of each step in ``which`` (indices into the steps), the solver's own
     end points kept bit for bit."""
     ts = np.asarray(sol.t, dtype=float)
     a, b = ts[which], ts[which + 1]
-    frac = np.linspace(0.0, 1.0, k + 1)
-    times = a[:, None] + (b - a)[:, None] * frac[None, :]
+    times = a[:, None] + (b - a)[:, None] * _fractions(k)[None, :]
     times[:, -1] = b
     grid = times.ravel()
+    ends = np.asarray(sol.y, dtype=float)
     stack = rk_stack(sol.sol)
     if stack is not None:
-        _, h, Q, y_old = stack
-        h, Q, y_old = h[which], Q[which], y_old[which]
-        x = (times - a[:, None]) / h[:, None]
-        powers = np.cumprod(np.repeat(x[:, :, None], Q.shape[2], axis=2), axis=2)
-        states = y_old[:, :, None] + h[:, None, None] * np.matmul(Q, powers.transpose(0, 2, 1))
+        states = _rk_states(stack, which, times, a, b, k, ends)
     else:
         states = np.asarray(sol.sol(grid), dtype=float).reshape(-1, len(which), k + 1).transpose(1, 0, 2)
-    ends = np.asarray(sol.y, dtype=float)
-    states[:, :, 0] = ends[:, which].T
-    states[:, :, -1] = ends[:, which + 1].T
+        states[:, :, 0] = ends[:, which].T
+        states[:, :, -1] = ends[:, which + 1].T
     return grid, states.transpose(1, 0, 2).reshape(states.shape[1], -1)
 
 

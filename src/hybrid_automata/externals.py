@@ -12,7 +12,7 @@ others are evaluated point by point. A plug-in's arithmetic failure becomes an
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NoReturn
 
 import numpy as np
 
@@ -77,10 +77,14 @@ class ExternalValues:
             value = call()
             return value if isinstance(value, np.ndarray | list | tuple) else float(value)
         except PLUGIN_ERRORS as exc:
-            err = plugin_error(self.loc.name, what, exc, t)
-            if err is exc:
-                raise
-            raise err from exc
+            self._fail(what, exc, t)
+
+    def _fail(self, what: str, exc: Exception, t: float) -> NoReturn:
+        """Raise :func:`plugin_error` for ``exc`` (``exc`` itself when it is a bug)."""
+        err = plugin_error(self.loc.name, what, exc, t)
+        if err is exc:
+            raise exc
+        raise err from exc
 
     def values(self, names: tuple[str, ...], t: float, y: FloatArray) -> list[float]:
         """Values of ``names`` at one point, each plug-in callable called once. When all are
@@ -99,10 +103,7 @@ class ExternalValues:
             try:
                 out.append(float(fn(t, y, self.loc.name)))
             except PLUGIN_ERRORS as exc:
-                err = plugin_error(self.loc.name, what, exc, t)
-                if err is exc:
-                    raise
-                raise err from exc
+                self._fail(what, exc, t)
         return out
 
     def signal_grid(self, name: str, ts: FloatArray, Y: FloatArray) -> FloatArray | None:

@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-__all__ = ["COORDINATES", "EndEffectorTask", "Move", "MoveSpec", "TaskSpec", "profile"]
+__all__ = ["COORDINATES", "EndEffectorTask", "Move", "MoveSpec", "TaskSpec", "profile", "profile_rate"]
 
 FloatArray = NDArray[np.float64]
 
@@ -36,17 +36,23 @@ Profile = Literal["quintic", "cubic"]
 
 def profile(kind: Profile, s: float) -> tuple[float, float, float]:
     """Normalised profile ``(p, dp/ds, d²p/ds²)`` at ``s`` (clamped to [0, 1])."""
-    if s <= 0.0:
-        return 0.0, 0.0, 0.0
-    if s >= 1.0:
-        return 1.0, 0.0, 0.0
+    p, dp = profile_rate(kind == "quintic", s)
+    if s <= 0.0 or s >= 1.0:
+        return p, dp, 0.0
     if kind == "quintic":
-        return (
-            s**3 * (10 - 15 * s + 6 * s * s),
-            30 * s * s * (1 - s) ** 2,
-            60 * s * (1 - 3 * s + 2 * s * s),
-        )
-    return 3 * s * s - 2 * s**3, 6 * s * (1 - s), 6 - 12 * s
+        return p, dp, 60 * s * (1 - 3 * s + 2 * s * s)
+    return p, dp, 6 - 12 * s
+
+
+def profile_rate(quintic: bool, s: float) -> tuple[float, float]:
+    """``(p, dp/ds)`` of :func:`profile` (quintic, else cubic), for the hot path."""
+    if s <= 0.0:
+        return 0.0, 0.0
+    if s >= 1.0:
+        return 1.0, 0.0
+    if quintic:
+        return s**3 * (10 - 15 * s + 6 * s * s), 30 * s * s * (1 - s) ** 2
+    return 3 * s * s - 2 * s**3, 6 * s * (1 - s)
 
 
 class MoveSpec(BaseModel):
@@ -133,21 +139,13 @@ class EndEffectorTask:
         return self.evaluate(t)[0]
 
     def pose_and_rate(self, t: float) -> tuple[list[float], list[float]]:
-        """``(ξ_d, ξ̇_d)`` at ``t`` as float lists: :meth:`evaluate` without numpy, for the
-        simulation's hot path. :func:`profile`'s expressions are inlined (without the second
-        derivative): the same sums in the same order, so the same floats."""
+        """``(ξ_d, ξ̇_d)`` at ``t`` as float lists: :meth:`evaluate` without numpy or the second
+        derivative, for the simulation's hot path (the same sums in the same order, so the
+        same floats)."""
         p = list(self.xi0)
         v = [0.0, 0.0, 0.0]
         for k, start, span, d, quintic in self._hot_moves:
-            s = (t - start) / span
-            if s <= 0.0:
-                f = df = 0.0
-            elif s >= 1.0:
-                f, df = 1.0, 0.0
-            elif quintic:
-                f, df = s**3 * (10 - 15 * s + 6 * s * s), 30 * s * s * (1 - s) ** 2
-            else:
-                f, df = 3 * s * s - 2 * s**3, 6 * s * (1 - s)
+            f, df = profile_rate(quintic, (t - start) / span)
             p[k] += d * f
             v[k] += d * df / span
         return p, v
