@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 import scipy.optimize
 
-from .dense_output import rk_stack, step_spans
+from .dense_output import step_spans
 from .events import SegmentEvent
 from .stepping import point_evaluator
 
@@ -167,18 +167,18 @@ def sample_steps(sol: Any, k: int, steps: np.ndarray | None = None) -> tuple[np.
     frac = _fractions(k)
     times = a[:, None] + (b - a)[:, None] * frac[None, :]
     times[:, -1] = b  # exact step ends
+    grid = np.concatenate([times[:, :-1].ravel(), b[-1:]])
     # Per step rather than per point (dense_output.solution_values): the samples of a step share
     # its Q, so one batched product serves them all (gathering Q per point cost 8 % at N = 128).
-    stack = rk_stack(sol.sol)
-    if stack is not None and len(stack[1]) == len(a):
-        states = _rk_states(stack, np.arange(len(a)), times, a, b, k, np.asarray(sol.y, dtype=float))
-        grid = np.concatenate([times[:, :-1].ravel(), b[-1:]])
+    parts = _rk_parts(sol.sol)
+    if parts is not None and len(parts[0]) == len(a):
+        ends = np.asarray(sol.y, dtype=float)
+        states = _rk_states(parts, times, a, b, k, ends[:, :-1], ends[:, 1:])
         n_vars = states.shape[1]
         flat = np.concatenate(
             [states[:, :, :-1].transpose(1, 0, 2).reshape(n_vars, -1), states[-1, :, -1:]], axis=1
         )
         return grid, flat
-    grid = np.concatenate([times[:, :-1].ravel(), b[-1:]])
     return grid, np.asarray(sol.sol(grid), dtype=float)
 
 
@@ -198,24 +198,42 @@ def _powers(k: int, order: int) -> np.ndarray:
     return out
 
 
+def _rk_parts(sol: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """``(h, Q, y_old)`` of an ``OdeSolution`` whose steps are all RK23/RK45 (shapes (m,),
+    (m, n_vars, order + 1), (m, n_vars)), or ``None``."""
+    interps = getattr(sol, "interpolants", None)
+    if not interps or not all(type(i).__name__ == "RkDenseOutput" for i in interps):
+        return None
+    return (
+        np.array([i.h for i in interps]),
+        np.array([i.Q for i in interps]),
+        np.array([i.y_old for i in interps]),
+    )
+
+
 def _rk_states(
-    stack: tuple[np.ndarray, ...], which: np.ndarray, times: np.ndarray, a: np.ndarray, b: np.ndarray,
-    k: int, ends: np.ndarray,
+    parts: tuple[np.ndarray, np.ndarray, np.ndarray], times: np.ndarray, a: np.ndarray, b: np.ndarray,
+    k: int, starts: np.ndarray, stops: np.ndarray,
 ) -> np.ndarray:
-    """States (m, n_vars, k + 1) of the RK steps ``which`` (an :func:`rk_stack`) at ``times``
-    (their ``k + 1`` samples, from ``a`` to ``b``). The samples sit at the same fractions of
-    every full step, so the powers ``[x, x^2, ...]`` are one constant matrix; a step cut short
-    (at the root that ends the segment) spans part of its interpolant and gets its own. The
-    step ends are the solver's own points ``ends`` (n_vars, steps + 1), bit for bit: the event
-    functions were evaluated there already."""
-    _, h, Q, y_old = (part[which] for part in stack)
-    states = y_old[:, :, None] + h[:, None, None] * np.matmul(Q, _powers(k, Q.shape[2]))
+    """States (m, n_vars, k + 1) of RK steps (their :func:`_rk_parts`) at ``times`` (their
+    ``k + 1`` samples, from ``a`` to ``b``). The samples sit at the same fractions of every
+    full step, so the powers ``[x, x^2, ...]`` are one constant matrix; a step cut short (at
+    the root that ends the segment) spans part of its interpolant and gets its own. The step
+    ends are the solver's own points ``starts`` and ``stops`` (n_vars, m), bit for bit: the
+    event functions were evaluated there already."""
+    h, Q, y_old = parts
+    states = np.matmul(Q, _powers(k, Q.shape[2]))
+    states *= h[:, None, None]
+    states += y_old[:, :, None]
     for j in np.flatnonzero(b - a != h):
         x = (times[j] - a[j]) / h[j]
-        own = np.cumprod(np.repeat(x[None, :], Q.shape[2], axis=0), axis=0)
+        own = np.empty((Q.shape[2], len(x)))  # x, x^2, ... by repeated products, as the interpolant
+        own[0] = x
+        for r in range(1, len(own)):
+            np.multiply(own[r - 1], x, out=own[r])
         states[j] = y_old[j][:, None] + h[j] * (Q[j] @ own)
-    states[:, :, 0] = ends[:, which].T
-    states[:, :, -1] = ends[:, which + 1].T
+    states[:, :, 0] = starts.T
+    states[:, :, -1] = stops.T
     return states
 
 
@@ -228,9 +246,11 @@ def _sample_some(sol: Any, k: int, which: np.ndarray) -> tuple[np.ndarray, np.nd
     times[:, -1] = b
     grid = times.ravel()
     ends = np.asarray(sol.y, dtype=float)
-    stack = rk_stack(sol.sol)
-    if stack is not None:
-        states = _rk_states(stack, which, times, a, b, k, ends)
+    parts = _rk_parts(sol.sol)
+    if parts is not None:
+        h, Q, y_old = parts
+        chosen = (h[which], Q[which], y_old[which])
+        states = _rk_states(chosen, times, a, b, k, ends[:, which], ends[:, which + 1])
     else:
         states = np.asarray(sol.sol(grid), dtype=float).reshape(-1, len(which), k + 1).transpose(1, 0, 2)
         states[:, :, 0] = ends[:, which].T

@@ -24,8 +24,8 @@ def rk_stack(sol: Any) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] 
     return (
         np.array([i.t_old for i in interps]),
         np.array([i.h for i in interps]),
-        np.stack([i.Q for i in interps]),
-        np.stack([i.y_old for i in interps]),
+        np.array([i.Q for i in interps]),
+        np.array([i.y_old for i in interps]),
     )
 
 
@@ -88,13 +88,13 @@ def step_spans(sol: Any) -> StepSpans | None:
     t_old = np.array([i.t_old for i in interps], dtype=float)
     t_new = np.array([i.t for i in interps], dtype=float)
     if kind == "RkDenseOutput":
-        coeffs = powers = (t_new - t_old)[:, None, None] * np.stack([i.Q for i in interps])
+        coeffs = powers = (t_new - t_old)[:, None, None] * np.array([i.Q for i in interps])
     elif kind == "Dop853DenseOutput":
-        coeffs = np.stack([i.F for i in interps]).transpose(0, 2, 1)
+        coeffs = np.array([i.F for i in interps]).transpose(0, 2, 1)
         powers = coeffs @ _DOP853_WEIGHTS
     else:
         return None
-    y_old = np.stack([i.y_old for i in interps]).astype(float, copy=False)
+    y_old = np.array([i.y_old for i in interps]).astype(float, copy=False)
     return StepSpans(t_old, t_new, y_old, coeffs, powers)
 
 
