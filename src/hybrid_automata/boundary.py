@@ -211,13 +211,20 @@ class PointView:
         return self._dy
 
     def slope(self, atom: Atom) -> float:
-        """``ds/dt`` along the location's flow (one-sided finite difference)."""
+        """``ds/dt`` along the location's flow: the one-sided finite difference over the probe
+        step, in closed form (``c . dy + e``, the same number up to rounding) for an affine
+        atom of the location."""
         key = atom.s.text
         d = self._slope.get(key)
         if d is None:
             dy = self.flow()
             h = probe_step(self.t)
             slot = self._slot(atom)
+            mask = self.loc.functions.affine_mask if slot is not None else None
+            if slot is not None and mask is not None and mask[slot]:  # the difference in closed form
+                d = self.loc.functions.affine_slopes(dy)[slot]
+                self._slope[key] = d if math.isfinite(d) else 0.0
+                return self._slope[key]
             if slot is not None and self._ahead_row is None:  # all atoms in one call
                 self._ahead_row = atoms_ahead(self.loc, self.t, self.y, dy)
             if slot is not None and self._ahead_row:  # (empty: some atom is undefined there)

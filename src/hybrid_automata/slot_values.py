@@ -99,26 +99,31 @@ class SlotValues:
         """``psi`` from ``raw`` at one point. An atom's band is computed only when ``|s|`` is
         within ``_NEAR`` times the last band computed for it (or within the cap before any).
 
-        Bands come from the location's compiled scale vector and slopes from one evaluation
-        of all atoms a probe step ahead along the tangent (the solution's, or the flow's),
-        as :class:`~hybrid_automata.boundary.PointView` computes them; a ``PointView`` is
-        built only when the compiled scales are not available."""
+        Bands come from the location's compiled scale vector and slopes along the tangent
+        (the solution's, or the flow's) as :class:`~hybrid_automata.boundary.PointView`
+        computes them: ``c . dy + e`` for an affine atom, else one evaluation of all atoms a
+        probe step ahead; a ``PointView`` is built only when the compiled scales are not
+        available."""
         psi = raw
         scales: list[float] | None = None
         view: PointView | None = None
+        dy: np.ndarray | None = None
+        exact: list[float] | None = None
         ahead: list[float] | None = None
         h = 0.0
+        fns = self._loc.functions
         for i, s in enumerate(raw):
             if not self._resting_kinds[i] or abs(s) > self._near[i]:
                 continue
             a = self.atoms[i]
             if scales is None and view is None:
                 psi = list(raw)  # a copy, also when nothing rests: the band work is remembered
-                scales = self._loc.functions.scale_list(t, y)
+                scales = fns.scale_list(t, y)
                 if scales is None:
                     view = self._probe(t, y, self._tangent(t))
+            col = self._columns[i]
             if scales is not None:
-                band = self._event_tol * (1.0 + scales[self._columns[i]])
+                band = self._event_tol * (1.0 + scales[col])
             else:
                 assert view is not None
                 band = view.band(a)
@@ -126,9 +131,17 @@ class SlotValues:
             if abs(s) > band:
                 continue
             if scales is not None:
-                if ahead is None:
-                    ahead, h = self._ahead(t, y)
-                d = (ahead[self._columns[i]] - s) / h if ahead else 0.0
+                if dy is None:
+                    dy = self._direction(t, y)
+                mask = fns.affine_mask
+                if mask is not None and mask[col]:  # the finite difference in closed form
+                    if exact is None:
+                        exact = fns.affine_slopes(dy)
+                    d = exact[col]
+                else:
+                    if ahead is None:
+                        ahead, h = atoms_ahead(self._loc, t, y, dy), probe_step(t)
+                    d = (ahead[col] - s) / h if ahead else 0.0
                 resting = not math.isfinite(d) or abs(d) <= band  # as PointView.moving() == 0
             else:
                 assert view is not None
@@ -137,13 +150,11 @@ class SlotValues:
                 psi[i] = s + band if a.kind == "ge" else s - band
         return psi
 
-    def _ahead(self, t: float, y: np.ndarray) -> tuple[list[float], float]:
-        """All atom values one probe step ``h`` ahead along the tangent, and ``h`` (an empty
-        list when they cannot be evaluated there: the slope then counts as zero)."""
+    def _direction(self, t: float, y: np.ndarray) -> np.ndarray:
+        """The tangent at ``(t, y)`` along which slopes are taken: the solution's while
+        ``following``, else the location's flow."""
         dy = self._tangent(t)
-        if dy is None:
-            dy = self._probe(t, y, None).flow()
-        return atoms_ahead(self._loc, t, y, dy), probe_step(t)
+        return dy if dy is not None else self._probe(t, y, None).flow()
 
     def _compute(self, t: float, y: np.ndarray) -> None:
         key = y.tobytes()

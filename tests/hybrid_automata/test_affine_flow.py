@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import sympy
 
 from hybrid_automata.affine_flow import affine_rows
@@ -26,3 +27,37 @@ def test_affine_rows_refuse_what_is_not_affine_with_number_coefficients() -> Non
     assert not affine.any()
     assert not C.any() and not e.any()
     assert not C.flags.writeable
+
+
+def test_affine_slopes_are_the_probe_step_finite_difference_in_closed_form() -> None:
+    """``c . dy + e`` for the affine atoms of a location (the resting test's slope) is the
+    one-sided finite difference over the probe step, up to its rounding; a location with a
+    non-affine atom keeps the finite difference for that one."""
+    from hybrid_automata.boundary import atoms_ahead, probe_step
+    from hybrid_automata.model import HybridAutomaton, edge_from_text, location_from_text
+    from hybrid_automata.runtime import CompiledAutomaton
+
+    m = HybridAutomaton(
+        name="slopes",
+        variables=("x", "v"),
+        locations=(location_from_text("a", {"x": "v", "v": "-x"}, "x - 2*v + 0.5*t <= 3 and sin(x) < 2"),),
+        edges=(edge_from_text("a", "a", "e", "3*x >= 1 + k*v", {}),),
+        labels=("e",),
+        initial_location="a",
+        initial_state={"x": 0.0, "v": 1.0},
+        parameters={"k": 0.25},
+    )
+    fns = CompiledAutomaton(m).locations["a"].functions
+    assert fns.affine_mask == [True, True, False]
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        t, y, dy = float(rng.uniform(0, 5)), rng.normal(size=2) * 3, rng.normal(size=2) * 10
+        exact = fns.affine_slopes(dy)
+        here, ahead = fns.atom_list(t, y), atoms_ahead(fns.loc, t, y, dy)
+        h = probe_step(t)
+        for i in (0, 1):
+            fd = (ahead[i] - here[i]) / h
+            size = 2 + 2 * float(np.abs(y).sum() + np.abs(dy).sum()) + t
+            assert abs(fd - exact[i]) <= 64 * np.finfo(float).eps * size / h
+        assert exact[0] == pytest.approx(3 * dy[0] - 0.25 * dy[1], rel=1e-12, abs=1e-12)  # the guard
+        assert exact[1] == pytest.approx(-(dy[0] - 2 * dy[1]) - 0.5, rel=1e-12, abs=1e-12)  # 3 - (...) >= 0
