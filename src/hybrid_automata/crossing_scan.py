@@ -170,16 +170,41 @@ def sample_steps(sol: Any, k: int, steps: np.ndarray | None = None) -> tuple[np.
     grid = np.concatenate([times[:, :-1].ravel(), b[-1:]])
     # Per step rather than per point (dense_output.solution_values): the samples of a step share
     # its Q, so one batched product serves them all (gathering Q per point cost 8 % at N = 128).
-    parts = _rk_parts(sol.sol)
-    if parts is not None and len(parts[0]) == len(a):
-        ends = np.asarray(sol.y, dtype=float)
-        states = _rk_states(parts, times, a, b, k, ends[:, :-1], ends[:, 1:])
-        n_vars = states.shape[1]
-        flat = np.concatenate(
-            [states[:, :, :-1].transpose(1, 0, 2).reshape(n_vars, -1), states[-1, :, -1:]], axis=1
-        )
-        return grid, flat
-    return grid, np.asarray(sol.sol(grid), dtype=float)
+    ends = np.asarray(sol.y, dtype=float)
+    states = _step_states(sol.sol, np.arange(len(a)), times, a, b, k, ends)
+    if states is None:
+        return grid, np.asarray(sol.sol(grid), dtype=float)
+    n_vars = states.shape[1]
+    inner = states[:, :, :-1].transpose(1, 0, 2).reshape(n_vars, -1)
+    flat = np.concatenate([inner, states[-1, :, -1:]], axis=1)
+    return grid, flat
+
+
+def _step_states(
+    dense: Any, which: np.ndarray, times: np.ndarray, a: np.ndarray, b: np.ndarray, k: int, ends: np.ndarray
+) -> np.ndarray | None:
+    """States (m, n_vars, k + 1) of the solver steps ``which`` of an ``OdeSolution`` at
+    ``times`` (their ``k + 1`` samples, from ``a`` to ``b``), all steps in one array expression
+    for RK23/RK45 and DOP853 (``None`` for other methods, or when the steps do not match the
+    solution's points). The step ends are the solver's own points ``ends`` (n_vars, steps +
+    1), bit for bit: the event functions were evaluated there already."""
+    interps = getattr(dense, "interpolants", None)
+    if not interps or len(interps) != ends.shape[1] - 1:
+        return None
+    chosen = [interps[j] for j in which]
+    kind = type(interps[0]).__name__
+    if not all(type(i).__name__ == kind for i in chosen):
+        return None
+    if kind == "RkDenseOutput":
+        h, Q = np.array([i.h for i in chosen]), np.array([i.Q for i in chosen])
+        states = _rk_states((h, Q, np.array([i.y_old for i in chosen])), times, a, b, k)
+    elif kind == "Dop853DenseOutput":
+        states = _dop853_states(chosen, times)
+    else:
+        return None
+    states[:, :, 0] = ends[:, which].T
+    states[:, :, -1] = ends[:, which + 1].T
+    return states
 
 
 @functools.cache
@@ -198,29 +223,14 @@ def _powers(k: int, order: int) -> np.ndarray:
     return out
 
 
-def _rk_parts(sol: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-    """``(h, Q, y_old)`` of an ``OdeSolution`` whose steps are all RK23/RK45 (shapes (m,),
-    (m, n_vars, order + 1), (m, n_vars)), or ``None``."""
-    interps = getattr(sol, "interpolants", None)
-    if not interps or not all(type(i).__name__ == "RkDenseOutput" for i in interps):
-        return None
-    return (
-        np.array([i.h for i in interps]),
-        np.array([i.Q for i in interps]),
-        np.array([i.y_old for i in interps]),
-    )
-
-
 def _rk_states(
-    parts: tuple[np.ndarray, np.ndarray, np.ndarray], times: np.ndarray, a: np.ndarray, b: np.ndarray,
-    k: int, starts: np.ndarray, stops: np.ndarray,
+    parts: tuple[np.ndarray, np.ndarray, np.ndarray], times: np.ndarray, a: np.ndarray, b: np.ndarray, k: int
 ) -> np.ndarray:
-    """States (m, n_vars, k + 1) of RK steps (their :func:`_rk_parts`) at ``times`` (their
-    ``k + 1`` samples, from ``a`` to ``b``). The samples sit at the same fractions of every
-    full step, so the powers ``[x, x^2, ...]`` are one constant matrix; a step cut short (at
-    the root that ends the segment) spans part of its interpolant and gets its own. The step
-    ends are the solver's own points ``starts`` and ``stops`` (n_vars, m), bit for bit: the
-    event functions were evaluated there already."""
+    """States (m, n_vars, k + 1) of RK steps (``h``, ``Q``, ``y_old`` stacked over them) at
+    ``times`` (their ``k + 1`` samples, from ``a`` to ``b``): ``y_old + h Q [x, x^2, ...]``.
+    The samples sit at the same fractions of every full step, so the powers are one constant
+    matrix; a step cut short (at the root that ends the segment) spans part of its
+    interpolant and gets its own."""
     h, Q, y_old = parts
     states = np.matmul(Q, _powers(k, Q.shape[2]))
     states *= h[:, None, None]
@@ -232,9 +242,23 @@ def _rk_states(
         for r in range(1, len(own)):
             np.multiply(own[r - 1], x, out=own[r])
         states[j] = y_old[j][:, None] + h[j] * (Q[j] @ own)
-    states[:, :, 0] = starts.T
-    states[:, :, -1] = stops.T
     return states
+
+
+def _dop853_states(interps: list[Any], times: np.ndarray) -> np.ndarray:
+    """States (m, n_vars, k + 1) of DOP853 steps at ``times`` (shape (m, k + 1)): SciPy's
+    interpolant (``F`` folded in reverse with factors ``x`` and ``1 - x``, plus ``y_old``)
+    with the same operations in the same order, over all steps at once."""
+    t_old = np.array([i.t_old for i in interps])
+    h = np.array([i.h for i in interps])
+    F = np.array([i.F for i in interps])  # (m, 7, n_vars)
+    x = ((times - t_old[:, None]) / h[:, None])[:, :, None]
+    y = np.zeros((len(interps), times.shape[1], F.shape[2]))
+    for i in range(F.shape[1]):
+        y += F[:, F.shape[1] - 1 - i, None, :]
+        y *= x if i % 2 == 0 else 1 - x
+    y += np.array([i.y_old for i in interps])[:, None, :]
+    return y.transpose(0, 2, 1)
 
 
 def _sample_some(sol: Any, k: int, which: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -246,12 +270,8 @@ def _sample_some(sol: Any, k: int, which: np.ndarray) -> tuple[np.ndarray, np.nd
     times[:, -1] = b
     grid = times.ravel()
     ends = np.asarray(sol.y, dtype=float)
-    parts = _rk_parts(sol.sol)
-    if parts is not None:
-        h, Q, y_old = parts
-        chosen = (h[which], Q[which], y_old[which])
-        states = _rk_states(chosen, times, a, b, k, ends[:, which], ends[:, which + 1])
-    else:
+    states = _step_states(sol.sol, which, times, a, b, k, ends)
+    if states is None:
         states = np.asarray(sol.sol(grid), dtype=float).reshape(-1, len(which), k + 1).transpose(1, 0, 2)
         states[:, :, 0] = ends[:, which].T
         states[:, :, -1] = ends[:, which + 1].T
