@@ -553,14 +553,19 @@ def parse_expression(
             raise ExpressionSyntaxError(f"{where + ': ' if where else ''}non-finite number {text!r}")
         return Expression(repr(text), sympy.Float(text) if isinstance(text, float) else sympy.Integer(text))
     stripped = text.strip() if isinstance(text, str) else text
+    names = None if known is None else frozenset(known)
+    key = ("expression", stripped, names) if isinstance(stripped, str) else None  # other types raise below
+    hit = _PARSED.get(key) if key is not None else None
+    if hit is not None:
+        return hit
     node = _parse(stripped, where)
-    tr = _Translator(stripped, None if known is None else {k: "" for k in known}, where)
+    tr = _Translator(stripped, None if names is None else dict.fromkeys(names, ""), where)
     try:
         sym = tr.number(node)
     except RecursionError:
         raise _too_complex(stripped, where) from None
     _check_value(sym, stripped, where)
-    return Expression(stripped, sym)
+    return _remember(key, Expression(stripped, sym))
 
 
 def parse_condition(text: str | bool, known: Iterable[str] | None = None, where: str = "") -> Condition:
@@ -573,15 +578,35 @@ def parse_condition(text: str | bool, known: Iterable[str] | None = None, where:
     if isinstance(text, bool):
         return And(()) if text else Or(())
     stripped = text.strip() if isinstance(text, str) else text
+    names = None if known is None else frozenset(known)
+    key = ("condition", stripped, names) if isinstance(stripped, str) else None  # other types raise below
+    hit = _PARSED.get(key) if key is not None else None
+    if hit is not None:
+        return hit
     node = _parse(stripped, where)
-    tr = _Translator(stripped, None if known is None else {k: "" for k in known}, where)
+    tr = _Translator(stripped, None if names is None else dict.fromkeys(names, ""), where)
     try:
         cond = tr.condition(node)
     except RecursionError:
         raise _too_complex(stripped, where) from None
     for atom in condition_atoms(cond):
         _check_value(atom.s.sym, stripped, where)
-    return cond
+    return _remember(key, cond)
+
+
+#: Parsed expressions and conditions by ``(kind, text, known names)``: the results are
+#: immutable and do not depend on ``where`` (which only words errors), so a spec loaded again
+#: (a campaign loads it once per example) is not parsed again. Failures are not remembered.
+_PARSED: dict[tuple[str, str, frozenset[str] | None], Any] = {}
+
+
+def _remember(key: tuple[str, str, frozenset[str] | None] | None, value: Any) -> Any:
+    if key is None:
+        return value
+    if len(_PARSED) >= 8192:
+        _PARSED.clear()
+    _PARSED[key] = value
+    return value
 
 
 def _check_value(sym: sympy.Basic, text: str, where: str, context: str = "") -> None:

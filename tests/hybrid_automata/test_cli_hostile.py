@@ -167,10 +167,13 @@ def test_ctrl_c_anywhere_in_main_is_one_line(monkeypatch: pytest.MonkeyPatch,
 
 
 def test_ctrl_c_during_imports_in_a_real_process(tmp_path: Path) -> None:
-    code = "import sys; from hybrid_automata.cli import main; sys.exit(main())"
+    # The console script's code, with a marker once ``main`` is imported: a signal before that
+    # lands in the interpreter's own start-up (site, importlib), which no program can word.
+    code = "import sys; from hybrid_automata.cli import main; print('ready', flush=True); sys.exit(main())"
     proc = subprocess.Popen([sys.executable, "-c", code, "validate", str(_spec(tmp_path))],
                             stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
-    time.sleep(0.3)  # the first second is spent importing sympy, numpy, scipy
+    assert proc.stdout is not None and proc.stdout.readline() == "ready\n"
+    time.sleep(0.1)  # main now imports sympy, numpy, scipy (about a second)
     os.kill(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert "Traceback" not in err

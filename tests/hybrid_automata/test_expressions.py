@@ -350,3 +350,16 @@ def test_no_eval_of_user_text(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -
     assert expr.names == {"x"}
     cond = parse_condition("0 <= x < 1 or not x > 2", known=["x"])
     assert len(condition_atoms(cond)) == 3
+
+
+def test_parsed_texts_are_remembered_per_known_names() -> None:
+    """A spec loaded again (a campaign loads it per example) is not parsed again; the names
+    it may use are part of the key, and a failure is raised every time."""
+    first = parse_expression("2*x + y", known=["x", "y"])
+    assert parse_expression("2*x + y", known=("y", "x")) is first
+    cond = parse_condition("x <= 1 and y > 0", known=["x", "y"])
+    assert parse_condition(" x <= 1 and y > 0 ", known=["x", "y"]) is cond
+    assert parse_condition("x <= 1 and y > 0") is not cond  # any name: another entry
+    for _ in range(2):
+        with pytest.raises(ExpressionError, match="unknown name"):
+            parse_expression("2*x + y", known=["x"])

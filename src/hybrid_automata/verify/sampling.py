@@ -270,7 +270,7 @@ class SignalTable:
         """Values of ``expr`` (parameters and ``constants`` substituted) over the grid, or on
         the samples of location ``k`` only."""
         used = tuple(sorted((c, float(v)) for c, v in constants.items() if c in expr.names))
-        key = (str(expr.sym), used, k)
+        key = (expr.sym, used, k)  # sympy caches its hash: no printing per lookup
         hit = self._exprs.get(key)
         if hit is not None:
             return hit
