@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import bisect
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -10,7 +11,15 @@ import numpy as np
 
 from .model import FloatArray
 
-__all__ = ["PiecewiseDense", "StepSpans", "dense_bytes", "rk_stack", "solution_values", "step_spans"]
+__all__ = [
+    "PiecewiseDense",
+    "StepSpans",
+    "dense_bytes",
+    "many_segments_values",
+    "rk_stack",
+    "solution_values",
+    "step_spans",
+]
 
 
 def rk_stack(sol: Any) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None:
@@ -113,6 +122,42 @@ def solution_values(sol: Any, ts: FloatArray) -> FloatArray:
     powers = np.cumprod(np.repeat(x[:, None], Q.shape[2], axis=1), axis=1)  # (n, order + 1)
     values = y_old[seg] + h[seg, None] * np.einsum("nvo,no->nv", Q[seg], powers)
     return np.ascontiguousarray(values.T)
+
+
+def many_segments_values(denses: Sequence[Any], points: Sequence[FloatArray]) -> list[FloatArray] | None:
+    """The dense outputs of several consecutive segments (each a :class:`PiecewiseDense` or an
+    ``OdeSolution``, in time order) at their own points, each strictly inside its segment:
+    one array expression for all of them (the formula and step choice of
+    :func:`solution_values`), values of shape (n_k, n_vars). ``None`` unless every step of
+    every segment is an ascending RK23/RK45 one."""
+    interps: list[Any] = []
+    first: list[int] = []
+    for dense in denses:
+        first.append(len(interps))
+        for piece in getattr(dense, "_pieces", None) or [dense]:
+            found = getattr(piece, "interpolants", None)
+            if not found or not getattr(piece, "ascending", True):
+                return None
+            interps.extend(found)
+    if not interps or not all(type(i).__name__ == "RkDenseOutput" for i in interps):
+        return None
+    counts = [len(p) for p in points]
+    if not sum(counts):
+        return [np.empty((0, len(interps[0].y_old))) for _ in points]
+    ends = [*first[1:], len(interps)]
+    t_old = np.array([i.t_old for i in interps])
+    h = np.array([i.h for i in interps])
+    Q = np.array([i.Q for i in interps])
+    y_old = np.array([i.y_old for i in interps])
+    ts = np.concatenate(points)
+    # The step of a point: the last one starting before it (as OdeSolution's side="left"),
+    # kept within the point's own segment.
+    seg = np.searchsorted(t_old, ts, side="left") - 1
+    seg = np.clip(seg, np.repeat(first, counts), np.repeat(ends, counts) - 1)
+    x = (ts - t_old[seg]) / h[seg]
+    powers = np.cumprod(np.repeat(x[:, None], Q.shape[2], axis=1), axis=1)
+    values = y_old[seg] + h[seg, None] * np.einsum("nvo,no->nv", Q[seg], powers)
+    return np.split(values, np.cumsum(counts)[:-1])
 
 
 class PiecewiseDense:

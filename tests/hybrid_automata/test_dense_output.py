@@ -89,3 +89,37 @@ def test_step_spans_of_other_methods_are_none() -> None:
         max_step=1.0,
     )
     assert step_spans(run.sol) is None
+
+
+@pytest.mark.parametrize("method", ["RK23", "RK45", "DOP853"])
+def test_many_segments_are_evaluated_together_as_one_by_one(method: str) -> None:
+    """Consecutive segments (one of them in two pieces, another a single step) at points
+    strictly inside each, piece and step boundaries included: the same values as each
+    segment's own dense output; ``None`` for a method without the RK form."""
+    from hybrid_automata.dense_output import many_segments_values
+
+    def run(t0: float, y0: np.ndarray, t1: float, max_step: float = 0.4) -> object:
+        return integrate_flow(_oscillator, t0, y0, t1, method=method, events=[], rtol=1e-9, atol=1e-11,
+                              max_step=max_step)
+
+    a = run(0.0, np.array([1.0, 0.0]), 1.3)
+    b1 = run(1.3, np.array([0.2, 0.5]), 2.0)  # a new segment after a "jump"
+    b2 = run(2.0, b1.y[:, -1], 2.9)  # its second piece
+    c = run(2.9, np.array([-1.0, 0.3]), 3.0, max_step=1.0)  # one step
+    piecewise = PiecewiseDense(1.3, b1.sol)
+    piecewise.append(2.0, b2.sol)
+    denses = [a.sol, piecewise, c.sol]
+    rng = np.random.default_rng(1)
+    points = [
+        np.sort(np.concatenate([rng.uniform(0.0, 1.3, 40), a.t[1:-1]])),
+        np.sort(np.concatenate([rng.uniform(1.3, 2.9, 40), b1.t[1:], b2.t[1:-1]])),
+        np.array([2.95, 2.999]),
+    ]
+    found = many_segments_values(denses, points)
+    if method == "DOP853":
+        assert found is None
+        return
+    assert found is not None and len(found) == 3
+    for dense, ts, values in zip(denses, points, found, strict=True):
+        own = solution_values(dense, ts) if hasattr(dense, "ts") else dense(ts)
+        np.testing.assert_array_equal(values, own.T)

@@ -19,13 +19,14 @@ resolution for one run.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from ..dense_output import many_segments_values
 from ..errors import HybridAutomatonError
 from ..expressions import Atom, Expression
 from ..model import FloatArray
@@ -70,6 +71,8 @@ class SampleGrid:
         segs: list[IntArray] = []
         locs: list[IntArray] = []
         nv = len(traj.variables)
+        grids = [_segment_grid(seg, points, max_dt) for seg in traj.segments]
+        states = _all_states(traj.segments, grids, nv)
         for k, seg in enumerate(traj.segments):
             if k >= 1 and k - 1 < len(traj.jumps):
                 jp = traj.jumps[k - 1]
@@ -79,15 +82,30 @@ class SampleGrid:
                 js.append(np.array([jp.j - 1, jp.j]))
                 segs.append(np.array([-1, -1]))
                 locs.append(np.array([index[jp.source], index[jp.target]]))
-            grid = _segment_grid(seg, points, max_dt)
+            grid = grids[k]
             ts.append(grid)
-            ys.append(_states(seg, grid, nv))
+            ys.append(states[k])
             js.append(np.full(len(grid), seg.j))
             segs.append(np.full(len(grid), k))
             locs.append(np.full(len(grid), index[seg.location]))
         return cls(np.concatenate(ts), np.vstack(ys), np.concatenate(js).astype(np.int64),
                    np.concatenate(segs).astype(np.int64), np.concatenate(locs).astype(np.int64),
                    tuple(index))
+
+
+def _all_states(segments: Sequence[Segment], grids: list[FloatArray], nv: int) -> list[FloatArray]:
+    """States at every segment's grid (:func:`_states`), the dense outputs of all segments
+    evaluated together when they allow it (:func:`~hybrid_automata.dense_output.
+    many_segments_values`: RK23/RK45), else segment by segment."""
+    inner = [(g > seg.t_start) & (g < seg.t_end) for seg, g in zip(segments, grids, strict=True)]
+    dense = [i for i, seg in enumerate(segments) if inner[i].any() and len(seg.ts) > 1]
+    batched: dict[int, FloatArray] = {}
+    if dense and all(segments[i].dense is not None for i in dense):
+        found = many_segments_values([segments[i].dense for i in dense], [grids[i][inner[i]] for i in dense])
+        if found is not None:
+            batched = dict(zip(dense, found, strict=True))
+    pairs = enumerate(zip(segments, grids, strict=True))
+    return [_states(seg, grid, nv, batched.get(k)) for k, (seg, grid) in pairs]
 
 
 def _segment_grid(seg: Segment, points: int, max_dt: float | None) -> FloatArray:
@@ -100,8 +118,10 @@ def _segment_grid(seg: Segment, points: int, max_dt: float | None) -> FloatArray
     return grid[(grid >= seg.t_start) & (grid <= seg.t_end)]
 
 
-def _states(seg: Segment, grid: FloatArray, nv: int) -> FloatArray:
-    """States at ``grid``: one dense-output call; the segment's own end points exactly."""
+def _states(seg: Segment, grid: FloatArray, nv: int, inner_values: FloatArray | None = None) -> FloatArray:
+    """States at ``grid``: one dense-output call (or ``inner_values``, the dense output at the
+    points strictly inside the segment, already computed); the segment's own end points
+    exactly."""
     out = np.empty((len(grid), nv))
     inner = (grid > seg.t_start) & (grid < seg.t_end)
     out[~inner & (grid <= seg.t_start)] = seg.ys[0]
@@ -113,7 +133,9 @@ def _states(seg: Segment, grid: FloatArray, nv: int) -> FloatArray:
         out[inner] = seg.ys[0]
         return out
     values: Any = None
-    if seg.dense is not None:
+    if inner_values is not None and inner_values.shape == (len(tin), nv):
+        values = inner_values
+    elif seg.dense is not None:
         values = _dense_many(seg.dense, tin)
         if values is not None and values.shape == (nv, len(tin)):
             values = values.T
