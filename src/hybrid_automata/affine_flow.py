@@ -12,8 +12,7 @@ rounding.
 from __future__ import annotations
 
 import functools
-import math
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 import sympy
@@ -73,21 +72,51 @@ def _split_cached(
     return matrix, rest
 
 
-@functools.lru_cache(maxsize=1024)
 def affine_rows(
-    exprs: tuple[sympy.Expr, ...], variables: tuple[str, ...]
+    exprs: tuple[sympy.Expr, ...],
+    variables: tuple[str, ...],
+    parameters: Mapping[str, float] | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """``(C, e, affine)`` with ``expr_i = C[i] . y + e[i] t + const`` for each ``expr_i`` of
-    ``affine[i]`` (a bool array): the expressions whose only names are the variables and ``t``,
-    with constant (number) coefficients. Other rows of ``C`` and ``e`` are zero. Cached per
-    process (the arrays are read-only)."""
-    allowed = set(variables) | {"t"}
+    ``affine[i]`` (a bool array): the expressions whose only names are the variables, ``t`` and
+    ``parameters``, with coefficients that are numbers once the parameters' values are put in
+    (and finite). Other rows of ``C`` and ``e`` are zero; the arrays are read-only.
+
+    The symbolic work is done once per process and expressions: the coefficients are compiled
+    as a function of the parameters (:func:`_coefficients`), so models that differ only in
+    their parameters' values (a campaign's examples) cost one call of it."""
+    names = tuple(sorted(parameters)) if parameters else ()
+    rows = _coefficients(exprs, variables, names)
+    values = [float(parameters[k]) for k in names] if parameters else []
     C = np.zeros((len(exprs), len(variables)))
     e = np.zeros(len(exprs))
     affine = np.zeros(len(exprs), dtype=bool)
+    for i, fn in rows:
+        try:
+            row = np.array(fn(*values), dtype=float)
+        except (ArithmeticError, ValueError, TypeError):  # 1/k at k = 0: nothing is known
+            continue
+        if np.isfinite(row).all():
+            C[i], e[i], affine[i] = row[:-1], row[-1], True
+    for array in (C, e, affine):
+        array.flags.writeable = False
+    return C, e, affine
+
+
+@functools.lru_cache(maxsize=1024)
+def _coefficients(
+    exprs: tuple[sympy.Expr, ...], variables: tuple[str, ...], parameters: tuple[str, ...]
+) -> tuple[tuple[int, Callable[..., Sequence[float]]], ...]:
+    """For each expression affine in the variables and ``t`` with coefficients that read only
+    the ``parameters``: its index and a function of the parameters' values giving its
+    coefficients ``(C[i], e[i])``."""
+    allowed = set(variables) | {"t"}
+    constant = set(parameters)
+    args = [sympy.Symbol(k, real=True) for k in parameters]
+    out: list[tuple[int, Callable[..., Sequence[float]]]] = []
     for i, expr in enumerate(exprs):
         names = {str(s) for s in expr.free_symbols}
-        if not names <= allowed:
+        if not names <= allowed | constant:
             continue
         by_name = {str(s): s for s in expr.free_symbols}
         symbols = [by_name.get(v, sympy.Symbol(v, real=True)) for v in (*variables, "t")]
@@ -95,15 +124,10 @@ def affine_rows(
             A, _ = sympy.linear_eq_to_matrix([expr], symbols)
         except (NonlinearError, ValueError, TypeError):
             continue
-        try:
-            row = [float(a) for a in A.row(0)]  # numbers (pi, sqrt(2) too); names raise
-        except TypeError:
+        row = list(A.row(0))
+        if not all({str(s) for s in a.free_symbols} <= constant for a in row):
+            continue  # a coefficient that reads a variable: not affine
+        if any(a.has(sympy.I, sympy.zoo, sympy.nan, sympy.oo, -sympy.oo) for a in row):
             continue
-        if not all(math.isfinite(a) for a in row):
-            continue
-        C[i] = row[:-1]
-        e[i] = row[-1]
-        affine[i] = True
-    for array in (C, e, affine):
-        array.flags.writeable = False
-    return C, e, affine
+        out.append((i, sympy.lambdify(args, row, modules="math")))
+    return tuple(out)

@@ -134,9 +134,10 @@ class LocationFunctions:
     @property
     def affine_atoms(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         """``(C, e, affine)``: atom ``i`` is ``C[i] . y + e[i] t + const`` where ``affine[i]``
-        (names of variables and ``t`` only, number coefficients; see
+        (names of variables, ``t`` and parameters only, number coefficients once the
+        parameters are put in; see
         :func:`~hybrid_automata.affine_flow.affine_rows`)."""
-        return affine_rows(tuple(self._atom_syms), self.variables)
+        return affine_rows(tuple(a.s.sym for a in self.atoms), self.variables, self.parameters)
 
     @property
     def affine_mask(self) -> list[bool] | None:

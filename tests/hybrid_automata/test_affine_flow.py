@@ -61,3 +61,22 @@ def test_affine_slopes_are_the_probe_step_finite_difference_in_closed_form() -> 
             assert abs(fd - exact[i]) <= 64 * np.finfo(float).eps * size / h
         assert exact[0] == pytest.approx(3 * dy[0] - 0.25 * dy[1], rel=1e-12, abs=1e-12)  # the guard
         assert exact[1] == pytest.approx(-(dy[0] - 2 * dy[1]) - 0.5, rel=1e-12, abs=1e-12)  # 3 - (...) >= 0
+
+
+def test_affine_rows_with_parameters_are_derived_once_and_evaluated_per_value() -> None:
+    """Parameters are constants: ``k*x - 1/c`` is affine with ``C = [k, 0]``; a campaign's
+    models that differ in the values only reuse the symbolic work; a coefficient undefined at
+    the given values (``x/c`` at ``c = 0``) leaves that atom non-affine."""
+    from hybrid_automata import affine_flow
+
+    k, c = sympy.symbols("k c", real=True)
+    exprs = (k * x - 1 / c, x / c + v, sympy.sin(k) * v + t, k * x * v)
+    C, e, affine = affine_rows(exprs, ("x", "v"), {"k": 2.0, "c": 4.0})
+    np.testing.assert_array_equal(affine, [True, True, True, False])
+    np.testing.assert_allclose(C, [[2, 0], [0.25, 1], [0, np.sin(2.0)], [0, 0]])
+    np.testing.assert_allclose(e, [0, 0, 1, 0])
+    before = affine_flow._coefficients.cache_info().misses
+    C, e, affine = affine_rows(exprs, ("x", "v"), {"k": -1.0, "c": 0.0})
+    assert affine_flow._coefficients.cache_info().misses == before  # no new symbolic work
+    np.testing.assert_array_equal(affine, [True, False, True, False])
+    np.testing.assert_allclose(C[0], [-1, 0])
