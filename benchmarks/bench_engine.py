@@ -11,7 +11,9 @@ reset (numpy functions, no framework), with the same method, tolerances, ``max_s
   ``x_N := 0``: 10 jumps (every ln 2) in ``t_end = 7``, for N = 2, 8, 32, 128.
 
 Runs are interleaved (hand loop, project, hand loop, ...) and the medians are reported, with
-the ratio project / hand loop and the RHS evaluations of each (the project's count is
+the ratio project / hand loop (the median over adjacent pairs of runs: a shared machine's
+slow phases last seconds, so both runs of a pair see the same one) and the RHS evaluations
+of each (the project's count is
 ``trajectory.stats["rhs_evaluations"]``; the loop's counts its calls of the right-hand
 side). Both runs must give the same jump times to 1e-6, or the benchmark stops.
 
@@ -257,6 +259,7 @@ class Result:
     project_rhs: int
     jumps: int
     max_dt: float
+    paired_ratio: float  # the median of project / hand loop over adjacent pairs of runs
 
 
 def measure(case: Case, repeat: int) -> Result:
@@ -288,6 +291,7 @@ def measure(case: Case, repeat: int) -> Result:
         int(traj.stats["rhs_evaluations"]),
         n_jumps,
         max_dt,
+        statistics.median(p / h for p, h in zip(proj_times, hand_times, strict=True)),
     )
 
 
@@ -419,7 +423,7 @@ def main() -> None:
         o = case.options
         print(
             f"| {r.name} | {o.method}, {o.rtol:g}, {o.atol:g} | {r.jumps} | {1e3 * r.hand_s:.2f} "
-            f"| {1e3 * r.project_s:.2f} | {r.project_s / r.hand_s:.2f}× | {r.hand_rhs} / {r.project_rhs} "
+            f"| {1e3 * r.project_s:.2f} | {r.paired_ratio:.2f}× | {r.hand_rhs} / {r.project_rhs} "
             f"| {r.max_dt:.1e} |",
             flush=True,
         )
