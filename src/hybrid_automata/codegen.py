@@ -23,8 +23,10 @@ the user wrote it) and the point.
 
 from __future__ import annotations
 
+import copy
 import functools
 import math
+import types
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -145,7 +147,13 @@ class VectorFunction:
         variables: Sequence[str],
         definitions: Sequence[tuple[str, sympy.Expr]] = (),
         where: str = "",
+        constants: Sequence[str] = (),
     ) -> None:
+        #: Names of number placeholders (``_k0``, ...; see :func:`compile_vector`): free in
+        #: the generated code, whose globals each :meth:`bind` sets to the numbers.
+        self.constants = frozenset(constants)
+        self._values: dict[str, float] = {}
+        self._base: VectorFunction | None = None
         self.outputs = tuple(outputs)
         self.variables = tuple(variables)
         self.where = where
@@ -154,7 +162,7 @@ class VectorFunction:
         def_names = {n for n, _ in self.definitions}
         var_set = set(self.variables)
         used: set[str] = {str(s) for e in (*syms, *(d for _, d in self.definitions)) for s in e.free_symbols}
-        self.externals: tuple[str, ...] = tuple(sorted(used - var_set - def_names - {"t"}))
+        self.externals: tuple[str, ...] = tuple(sorted(used - var_set - def_names - {"t"} - self.constants))
         self.size = len(self.outputs)
         #: The variables the outputs use, in state order: ``point`` takes their values.
         self.arguments: tuple[str, ...] = tuple(v for v in self.variables if v in used)
@@ -173,8 +181,8 @@ class VectorFunction:
         self._rename = rename
         self._defs = [(z, self._safe(e)) for z, (_, e) in zip(zs, self.definitions, strict=True)]
         self._outs = [self._safe(o) for o in syms]
-        self._check_defined()
-        self.constant = all(not e.free_symbols for e in self._outs)
+        _check_defined_outputs(self.outputs, self.definitions, where)
+        self.constant = all(not {str(v) for v in e.free_symbols} - self.constants for e in self._outs)
         repl, reduced = self._cse()
         args = [self._t, self._ys, self._es]
         self._point: Callable[..., Any] = _lambdify_math(args, reduced, cse=lambda _e: (repl, reduced))
@@ -183,24 +191,27 @@ class VectorFunction:
         self._diagnostics: list[tuple[str, str, frozenset[str], Callable[..., Any]]] | None = None
 
     # -- construction -------------------------------------------------------------------
-    def _check_defined(self) -> None:
-        """Parameters substituted as numbers can make an expression undefined (``1/(k - 1)``
-        with ``k = 1``): say which, rather than fail in the code printer."""
-        bad = (sympy.zoo, sympy.nan, sympy.oo, -sympy.oo)
-        named = [(f"algebraic variable {n!r}", str(e), e) for n, e in self.definitions]
-        named += [(o.label, o.text, o.sym) for o in self.outputs]
-        for label, text, sym in named:
-            if sym.has(*bad):
-                prefix = f"{self.where}: " if self.where else ""
-                raise EvaluationError(
-                    f"{prefix}{label}: expression {text!r} is undefined with the model's parameter "
-                    "values (division by zero)",
-                    expression=text,
-                    reason="division by zero",
-                )
+    def bind(
+        self,
+        outputs: Sequence[Output],
+        definitions: Sequence[tuple[str, sympy.Expr]],
+        values: dict[str, float],
+    ) -> VectorFunction:
+        """This function with its number placeholders set to ``values``: the same generated
+        code (no sympy work), for ``outputs`` and ``definitions`` (the expressions with the
+        numbers in, which messages show)."""
+        out = copy.copy(self)
+        out.outputs = tuple(outputs)
+        out.definitions = tuple(_used_definitions(definitions, [o.sym for o in out.outputs]))
+        out._values = dict(values)
+        out._base = self
+        out._point = _with_globals(self._point, out._values)
+        out._grid_fn = None
+        out._diagnostics = None
+        return out
 
     def _safe(self, expr: sympy.Expr) -> sympy.Expr:
-        mapping = {s: self._rename[str(s)] for s in expr.free_symbols}
+        mapping = {s: self._rename[str(s)] for s in expr.free_symbols if str(s) in self._rename}
         return expr.xreplace(mapping) if mapping else expr
 
     def _cse(self) -> tuple[list[tuple[sympy.Symbol, sympy.Expr]], list[sympy.Expr]]:
@@ -239,6 +250,16 @@ class VectorFunction:
     def grid(self, ts: np.ndarray, ys: Sequence[np.ndarray], ext: Sequence[np.ndarray]) -> list[Any]:
         """Raw numpy values over a grid (numpy semantics; scalars for constant outputs)."""
         if self._grid_fn is None:
+            if self._base is not None:
+                self._grid_fn = _with_globals(self._base._grid_function(), self._values)
+            else:
+                self._grid_fn = self._grid_function()
+        with np.errstate(all="ignore"):
+            return list(self._grid_fn(ts, ys, ext))
+
+    def _grid_function(self) -> Callable[..., Any]:
+        """The numpy version of the generated code (built once, on first use)."""
+        if self._grid_fn is None:
             repl, reduced = self._grid_cse
             self._grid_fn = sympy.lambdify(
                 [self._t, self._ys, self._es],
@@ -247,8 +268,7 @@ class VectorFunction:
                 cse=lambda _e: (repl, reduced),
                 docstring_limit=0,
             )
-        with np.errstate(all="ignore"):
-            return list(self._grid_fn(ts, ys, ext))
+        return self._grid_fn
 
     def grid_values(
         self,
@@ -293,10 +313,12 @@ class VectorFunction:
             diags: list[tuple[str, str, frozenset[str], Callable[..., Any]]] = []
             for (name, expr), (_, safe) in zip(self.definitions, self._defs, strict=True):
                 names = frozenset(str(s) for s in expr.free_symbols)
-                diags.append((f"algebraic variable {name!r}", str(expr), names, _lambdify_math(args, safe)))
+                fn = _with_globals(_lambdify_math(args, safe), self._values)
+                diags.append((f"algebraic variable {name!r}", str(expr), names, fn))
             for o, safe in zip(self.outputs, self._outs, strict=True):
                 names = frozenset(str(s) for s in o.sym.free_symbols)
-                diags.append((o.label, o.text, names, _lambdify_math(args, safe)))
+                fn = _with_globals(_lambdify_math(args, safe), self._values)
+                diags.append((o.label, o.text, names, fn))
             self._diagnostics = diags
         zvals = [math.nan] * len(self.definitions)
         failing: tuple[str, str, frozenset[str], BaseException] | None = None
@@ -330,8 +352,9 @@ def _compile_cached(
     variables: tuple[str, ...],
     definitions: tuple[tuple[str, sympy.Expr], ...],
     where: str,
+    constants: tuple[str, ...] = (),
 ) -> VectorFunction:
-    return VectorFunction(outputs, variables, definitions, where)
+    return VectorFunction(outputs, variables, definitions, where, constants)
 
 
 def compile_vector(
@@ -342,5 +365,102 @@ def compile_vector(
 ) -> VectorFunction:
     """A :class:`VectorFunction`, shared by every request with equal outputs, variables,
     definitions and context (a bounded process-wide cache: repeated runs of one model, or
-    models that differ elsewhere, compile each function once)."""
-    return _compile_cached(tuple(outputs), tuple(variables), tuple(definitions), where)
+    models that differ elsewhere, compile each function once).
+
+    Expressions that differ only in their numbers (a model's parameters are substituted as
+    numbers, and a campaign varies them) share the generated code: the numbers become
+    placeholders (:func:`abstract_numbers`), the code is generated once per shape and each
+    request binds its own numbers (:meth:`VectorFunction.bind`), which gives the same values
+    as code with the numbers written in."""
+    key = (tuple(outputs), tuple(variables), tuple(definitions), where)
+    hit = _EXACT.get(key)
+    if hit is not None:
+        return hit
+    _check_defined_outputs(outputs, definitions, where)
+    shape, shape_defs, values = abstract_numbers(key[0], key[2])
+    if not values:
+        fn = _compile_cached(key[0], key[1], key[2], where)
+    else:
+        base = _compile_cached(shape, key[1], shape_defs, where, tuple(values))
+        fn = base.bind(key[0], key[2], values)
+    if len(_EXACT) >= 4096:
+        _EXACT.clear()
+    _EXACT[key] = fn
+    return fn
+
+
+#: Compiled functions by their exact expressions (numbers included).
+_EXACT: dict[Any, VectorFunction] = {}
+
+
+def abstract_numbers(
+    outputs: tuple[Output, ...], definitions: tuple[tuple[str, sympy.Expr], ...]
+) -> tuple[tuple[Output, ...], tuple[tuple[str, sympy.Expr], ...], dict[str, float]]:
+    """``outputs`` and ``definitions`` with each distinct floating-point number replaced by a
+    placeholder symbol ``_k0``, ``_k1``, ... (in order of first appearance), and the numbers by
+    placeholder. Exponents stay numbers (the printer writes integer and half powers its own
+    way), and so do integers and rationals (part of an expression's shape)."""
+    found: dict[float, sympy.Symbol] = {}
+    values: dict[str, float] = {}
+
+    def walk(expr: sympy.Basic) -> None:
+        if isinstance(expr, sympy.Float):
+            value = float(expr)
+            if value not in found and math.isfinite(value):
+                name = f"_k{len(found)}"
+                found[value] = sympy.Symbol(name, real=True)
+                values[name] = value
+            return
+        if isinstance(expr, sympy.Pow):
+            walk(expr.base)
+            return
+        for arg in expr.args:
+            walk(arg)
+
+    for o in outputs:
+        walk(o.sym)
+    for _, expr in definitions:
+        walk(expr)
+    if not found:
+        return outputs, definitions, {}
+
+    def replace(expr: sympy.Expr) -> sympy.Expr:
+        if isinstance(expr, sympy.Float):
+            return found.get(float(expr), expr)
+        if isinstance(expr, sympy.Pow):
+            return sympy.Pow(replace(expr.base), expr.exp, evaluate=False)
+        if not expr.args:
+            return expr
+        return expr.func(*[replace(a) for a in expr.args], evaluate=False)
+
+    shape = tuple(Output(o.label, o.text, replace(o.sym)) for o in outputs)
+    shape_defs = tuple((n, replace(e)) for n, e in definitions)
+    return shape, shape_defs, values
+
+
+def _check_defined_outputs(
+    outputs: Sequence[Output], definitions: Sequence[tuple[str, sympy.Expr]], where: str
+) -> None:
+    """Parameters substituted as numbers can make an expression undefined (``1/(k - 1)``
+    with ``k = 1``): say which, rather than fail in the code printer."""
+    bad = (sympy.zoo, sympy.nan, sympy.oo, -sympy.oo)
+    named = [(f"algebraic variable {n!r}", str(e), e) for n, e in definitions]
+    named += [(o.label, o.text, o.sym) for o in outputs]
+    for label, text, sym in named:
+        if sym.has(*bad):
+            prefix = f"{where}: " if where else ""
+            raise EvaluationError(
+                f"{prefix}{label}: expression {text!r} is undefined with the model's parameter "
+                "values (division by zero)",
+                expression=text,
+                reason="division by zero",
+            )
+
+
+def _with_globals(fn: Callable[..., Any], values: dict[str, float]) -> Callable[..., Any]:
+    """A copy of generated function ``fn`` whose global names include ``values``."""
+    if not values:
+        return fn
+    namespace = dict(fn.__globals__)
+    namespace.update(values)
+    return types.FunctionType(fn.__code__, namespace, fn.__name__, fn.__defaults__, fn.__closure__)
