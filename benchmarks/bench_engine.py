@@ -17,7 +17,9 @@ of each (the project's count is
 ``trajectory.stats["rhs_evaluations"]``; the loop's counts its calls of the right-hand
 side). Both runs must give the same jump times to 1e-6, or the benchmark stops.
 
-Run: ``python benchmarks/bench_engine.py [--repeat 7] [--quick]``; ``--per-call`` instead
+Run: ``python benchmarks/bench_engine.py [--repeat 7] [--quick]``; ``--only ball --runs N``
+simulates one system N times and nothing else (for instruction counts under valgrind:
+subtract the count of ``--runs 1``, which includes the first run's compilation); ``--per-call`` instead
 times one evaluation of a location's flow and of all its atoms against the loop's RHS;
 ``--split`` shows where a project run's time goes (solver loop, scan, segment events, rest).
 """
@@ -400,7 +402,18 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="3 repeats, N-chain with N = 2, 8 only")
     parser.add_argument("--per-call", action="store_true", help="cost of one flow / atoms evaluation instead")
     parser.add_argument("--split", action="store_true", help="where a project run's time goes instead")
+    parser.add_argument(
+        "--only", metavar="SYSTEM", help="only simulate this system (a name prefix, e.g. ball) --runs times"
+    )
+    parser.add_argument("--runs", type=int, default=1, help="with --only: the number of simulations")
     args = parser.parse_args()
+    if args.only:  # e.g. under valgrind: PYTHONHASHSEED=0 valgrind --tool=callgrind python ... --only ball
+        chosen = [c for c in cases(True) if c.name.startswith(args.only) or args.only in c.name]
+        if not chosen:
+            parser.error(f"no system named {args.only!r}")
+        for _ in range(args.runs):
+            simulate(chosen[0].automaton, chosen[0].options)
+        return
     repeat = 3 if args.quick else max(1, args.repeat)
     print(
         f"Machine: {platform.machine()}, {os.cpu_count()} CPUs; Python {platform.python_version()}, "
