@@ -381,8 +381,10 @@ def compile_vector(
     if not values:
         fn = _compile_cached(key[0], key[1], key[2], where)
     else:
-        base = _compile_cached(shape, key[1], shape_defs, where, tuple(values))
-        fn = base.bind(key[0], key[2], values)
+        try:
+            fn = _compile_cached(shape, key[1], shape_defs, where, tuple(values)).bind(key[0], key[2], values)
+        except Exception:  # a shape the printers refuse: generate the code with the numbers in
+            fn = _compile_cached(key[0], key[1], key[2], where)
     if len(_EXACT) >= 4096:
         _EXACT.clear()
     _EXACT[key] = fn
@@ -424,17 +426,24 @@ def abstract_numbers(
     if not found:
         return outputs, definitions, {}
 
-    def replace(expr: sympy.Expr) -> sympy.Expr:
+    def replace(expr: sympy.Basic) -> sympy.Basic:
         if isinstance(expr, sympy.Float):
             return found.get(float(expr), expr)
         if isinstance(expr, sympy.Pow):
             return sympy.Pow(replace(expr.base), expr.exp, evaluate=False)
         if not expr.args:
             return expr
-        return expr.func(*[replace(a) for a in expr.args], evaluate=False)
+        args = [replace(a) for a in expr.args]
+        try:  # unevaluated: the tree keeps its shape (no re-sorting around the placeholders)
+            return expr.func(*args, evaluate=False)
+        except TypeError:  # a class without that option (a Piecewise branch)
+            return expr.func(*args)
 
-    shape = tuple(Output(o.label, o.text, replace(o.sym)) for o in outputs)
-    shape_defs = tuple((n, replace(e)) for n, e in definitions)
+    try:
+        shape = tuple(Output(o.label, o.text, replace(o.sym)) for o in outputs)
+        shape_defs = tuple((n, replace(e)) for n, e in definitions)
+    except Exception:  # sympy may refuse a rebuilt tree: compile the numbers in
+        return outputs, definitions, {}
     return shape, shape_defs, values
 
 

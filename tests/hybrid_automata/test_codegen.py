@@ -96,3 +96,30 @@ def test_constant_outputs_stay_constant_and_undefined_numbers_are_refused() -> N
     with pytest.raises(EvaluationError, match="undefined with the model's parameter values"):
         compile_vector([Output("flow of x", "x/(k - 1)", x * sympy.zoo)], ("x",))
     assert fn.point(0.0, [], []) == [2.5]  # bound to its own number, not the last one compiled
+
+
+_F = sympy.Float
+
+
+@pytest.mark.parametrize(
+    "expr",
+    [
+        sympy.Max(x, _F(0.5)),
+        sympy.Min(x, _F(1.5), v),
+        sympy.diff(sympy.Max(x, _F(0.5)) * _F(2.5), x),  # Heaviside, as in band scales
+        sympy.diff(sympy.Abs(x * _F(2.2) - v), x),  # sign
+        sympy.Piecewise((_F(1.5), x > _F(0.25)), (_F(-0.5), True)),  # a class without evaluate=
+        sympy.atan2(_F(0.3) * v, x) + sympy.log(x + _F(3.3)) + sympy.exp(_F(0.5) * x),
+        (x + _F(1.25)) ** _F(2.0) + sympy.sqrt(x + _F(4.0)) + _F(2.5) * x**3,
+    ],
+    ids=str,
+)
+def test_every_kind_of_tree_compiles_with_its_numbers_as_placeholders(expr: sympy.Expr) -> None:
+    fn = compile_vector([Output("o", str(expr), expr)], ("x", "v"))
+    written = VectorFunction([Output("o", str(expr), expr)], ("x", "v"))
+    for point in ([0.6, 0.2], [0.1, -0.3], [2.0, 1.0]):
+        y = np.array(point)
+        assert _close(fn.point(0.0, fn.select(y), []), written.point(0.0, written.select(y), []))
+    Y = np.array([[0.6, 0.1, 2.0], [0.2, -0.3, 1.0]])
+    grid = fn.grid_values(np.zeros(3), Y)
+    np.testing.assert_allclose(grid, written.grid_values(np.zeros(3), Y), rtol=1e-14)
