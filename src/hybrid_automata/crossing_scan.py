@@ -44,14 +44,15 @@ def first_hidden_crossing(
     t0: float,
     t_stop: float,
     dense_checks: int,
-    stopped_by: SegmentEvent | None = None,
+    stopped_by: Sequence[SegmentEvent] = (),
 ) -> tuple[float, SegmentEvent] | None:
     """The earliest crossing before ``t_stop`` that the solver's step-end test missed.
 
     A sign change whose left sample is ``t0`` with the value within the event's start band
-    (``event.band0``) is the start, not a crossing; one of ``stopped_by`` (the event whose
-    root ends the segment at ``t_stop``) in the last sample interval is that root. Returns
-    ``(time, event)`` or ``None``.
+    (``event.band0``) is the start, not a crossing; one of an event of ``stopped_by`` (the
+    events whose roots end the segment at ``t_stop``: the solver's stop and those that cross
+    at the same instant, such as an invariant sharing the guard's surface) in the last sample
+    interval is that root. Returns ``(time, event)`` or ``None``.
     """
     if not events or sol.sol is None or len(sol.t) < 2:
         return None
@@ -68,8 +69,8 @@ def first_hidden_crossing(
     gaps = None if steps is None else np.arange(dense_checks, len(grid) - 1, dense_checks + 1)
     best: tuple[float, SegmentEvent] | None = None
     for ev in events:
-        # The stopping event's own root is the last sample: its values before it suffice.
-        g = ev.on_grid(grid, states, len(grid) - 1 if ev is stopped_by else None)
+        # A stopping event's own root is the last sample: its values before it suffice.
+        g = ev.on_grid(grid, states, len(grid) - 1 if any(ev is s for s in stopped_by) else None)
         if not np.isfinite(g).all():
             continue
         changes = _sign_changes(g, ev.direction)

@@ -207,7 +207,7 @@ class _Runner:
                 self._chunk_span = _CHUNK_STEPS * (t_stop - t) / (len(sol.t) - 1)
             self._last_stop = ", ".join(events[k].what for k in sol.fired)
             slots.trajectory = sol.sol
-            stopped_by = events[sol.fired[0]] if sol.fired else None
+            stopped_by = [events[k] for k in sol.fired]  # every root at t_stop
             hidden = first_hidden_crossing(sol, events, t, t_stop, self.opt.dense_checks, stopped_by)
         except BoundaryError as exc:
             raise RunStop("non_finite", t, str(exc)) from None

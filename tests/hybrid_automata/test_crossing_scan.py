@@ -216,3 +216,25 @@ def test_samples_are_the_dense_output_also_on_a_step_cut_at_a_root(method: str) 
     np.testing.assert_allclose(states, run.sol(grid), rtol=0, atol=1e-13)
     np.testing.assert_array_equal(states[:, -1], run.y[:, -1])  # the solver's own points
     assert grid[-1] == run.t[-1]
+
+
+def test_events_ending_the_segment_together_are_not_root_found_again(monkeypatch: pytest.MonkeyPatch) -> None:
+    """At a thermostat switch the guard and the invariant it shares cross at the same instant:
+    both are the segment's roots, so neither is looked at in the last sample interval (one
+    Brent search per segment for nothing, before); a crossing hidden before it still is."""
+    from .examples import thermostat
+
+    calls: list[float] = []
+    real = crossing_scan._locate
+
+    def spy(ev: SegmentEvent, sol: Any, lo: float, hi: float) -> float | None:
+        calls.append(lo)
+        return real(ev, sol, lo, hi)
+
+    monkeypatch.setattr(crossing_scan, "_locate", spy)
+    traj = simulate(thermostat(), t_end=60.0)
+    assert len(traj.jumps) >= 4 and not calls
+    assert traj.stats["missed_crossings_recovered"] == 0
+    # the sine trap's peaks inside long steps are still found (and root-found)
+    test_affine_sine_trap_misses_no_peak()
+    assert calls
