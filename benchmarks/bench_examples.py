@@ -12,7 +12,7 @@ spec's own ``verify:`` section, ``--examples``, seed 0), for a deterministic ins
 under valgrind, e.g.::
 
     PYTHONHASHSEED=0 valgrind --tool=callgrind python benchmarks/bench_examples.py \\
-        specs/bouncing_ball.yaml --campaign 1
+        specs/bouncing_ball.yaml --campaign 1 --examples 50 --batch-size 12
 
 (subtract the count of ``--campaign 0``: the imports).
 
@@ -54,7 +54,7 @@ def per_example(path: str, names: list[str], low: float, high: float, runs: int)
           f"setup {sim1 - sim2:+.2f} ms per example")
 
 
-def campaigns(path: str, n: int, examples: int | None) -> None:
+def campaigns(path: str, n: int, examples: int | None, batch_size: int | None) -> None:
     from hybrid_automata.verify import load_plan, run_campaign
     from hybrid_automata.verify.search import clear_cache
 
@@ -62,7 +62,7 @@ def campaigns(path: str, n: int, examples: int | None) -> None:
     for _ in range(n):
         clear_cache()
         t0 = time.perf_counter()
-        run_campaign(plan, examples=examples, seed=0)
+        run_campaign(plan, examples=examples, seed=0, batch_size=batch_size)
         print(f"campaign {time.perf_counter() - t0:.3f} s")
 
 
@@ -76,9 +76,10 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=20)
     parser.add_argument("--campaign", type=int, default=None, help="run N in-process campaigns instead")
     parser.add_argument("--examples", type=int, default=None, help="examples per property (campaigns)")
+    parser.add_argument("--batch-size", type=int, default=None, help="examples per unit (campaigns)")
     args = parser.parse_args()
     if args.campaign is not None:
-        campaigns(args.spec, args.campaign, args.examples)
+        campaigns(args.spec, args.campaign, args.examples, args.batch_size)
         return
     names = [n for n in args.vary.split(",") if n]
     if not names:
