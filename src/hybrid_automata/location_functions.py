@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -41,11 +41,27 @@ def _normal_form(sym: sympy.Expr) -> sympy.Expr:
     return sympy.nfloat(sym, exponent=False)
 
 
+def _band_scale(sym: sympy.Expr, parameters: Mapping[str, float]) -> sympy.Expr:
+    """``sum_a |ds/da| * (1 + |a|)`` over the names ``a`` of ``s`` other than the parameters
+    (see :mod:`hybrid_automata.boundary`), with the parameters' values put in. The symbolic
+    part is cached per process with the parameters as symbols: the models of a campaign,
+    which differ in those values, share it."""
+    names = {str(s) for s in sym.free_symbols}
+    fixed = tuple(sorted(k for k in parameters if k in names))
+    scale = _band_scale_shape(sym, fixed)
+    if not fixed:
+        return scale
+    values = {sympy.Symbol(k, real=True): sympy.Float(float(parameters[k])) for k in fixed}
+    return scale.xreplace(values)
+
+
 @functools.lru_cache(maxsize=4096)
-def _band_scale(sym: sympy.Expr) -> sympy.Expr:
-    """``sum_a |ds/da| * (1 + |a|)`` over the names ``a`` of ``s`` (see
-    :mod:`hybrid_automata.boundary`); cached per process like :func:`_normal_form`."""
-    terms = [sympy.Abs(sympy.diff(sym, a)) * (1 + sympy.Abs(a)) for a in sorted(sym.free_symbols, key=str)]
+def _band_scale_shape(sym: sympy.Expr, parameters: tuple[str, ...]) -> sympy.Expr:
+    terms = [
+        sympy.Abs(sympy.diff(sym, a)) * (1 + sympy.Abs(a))
+        for a in sorted(sym.free_symbols, key=str)
+        if str(a) not in parameters
+    ]
     total = sympy.Add(*terms) if terms else sympy.Integer(0)
     return total.replace(sympy.DiracDelta, lambda *_: sympy.Integer(0))
 
@@ -184,8 +200,8 @@ class LocationFunctions:
         if self._scales_fn is None and not self._scales_failed:
             try:
                 outputs = [
-                    Output(f"scale of {atom.text!r}", atom.text, _band_scale(sym))
-                    for atom, sym in zip(self.atoms, self._atom_syms, strict=True)
+                    Output(f"scale of {atom.text!r}", atom.text, _band_scale(atom.s.sym, self.parameters))
+                    for atom in self.atoms
                 ]
                 self._scales_fn = self.vector(outputs)
             except Exception:  # sympy may refuse to differentiate: per-atom fallback
