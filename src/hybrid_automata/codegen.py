@@ -24,7 +24,6 @@ the user wrote it) and the point.
 from __future__ import annotations
 
 import copy
-import functools
 import math
 import types
 from collections.abc import Callable, Sequence
@@ -37,7 +36,7 @@ from sympy.printing.pycode import PythonCodePrinter
 
 from .errors import EvaluationError
 
-__all__ = ["Output", "VectorFunction", "compile_vector", "describe_point"]
+__all__ = ["Output", "VectorFunction", "check_defined_outputs", "describe_point"]
 
 #: Exceptions that an expression of the language can raise on real numbers.
 ARITHMETIC_ERRORS: tuple[type[Exception], ...] = (ArithmeticError, ValueError, TypeError)
@@ -149,8 +148,9 @@ class VectorFunction:
         where: str = "",
         constants: Sequence[str] = (),
     ) -> None:
-        #: Names of number placeholders (``_k0``, ...; see :func:`compile_vector`): free in
-        #: the generated code, whose globals each :meth:`bind` sets to the numbers.
+        #: Names of number placeholders (``_k0``, ...; see
+        #: :func:`~hybrid_automata.code_cache.compile_vector`): free in the generated code,
+        #: whose globals each :meth:`bind` sets to the numbers.
         self.constants = frozenset(constants)
         self._values: dict[str, float] = {}
         self._base: VectorFunction | None = None
@@ -181,7 +181,7 @@ class VectorFunction:
         self._rename = rename
         self._defs = [(z, self._safe(e)) for z, (_, e) in zip(zs, self.definitions, strict=True)]
         self._outs = [self._safe(o) for o in syms]
-        _check_defined_outputs(self.outputs, self.definitions, where)
+        check_defined_outputs(self.outputs, self.definitions, where)
         self.constant = all(not {str(v) for v in e.free_symbols} - self.constants for e in self._outs)
         repl, reduced = self._cse()
         args = [self._t, self._ys, self._es]
@@ -346,108 +346,7 @@ class VectorFunction:
         )
 
 
-@functools.lru_cache(maxsize=1024)
-def _compile_cached(
-    outputs: tuple[Output, ...],
-    variables: tuple[str, ...],
-    definitions: tuple[tuple[str, sympy.Expr], ...],
-    where: str,
-    constants: tuple[str, ...] = (),
-) -> VectorFunction:
-    return VectorFunction(outputs, variables, definitions, where, constants)
-
-
-def compile_vector(
-    outputs: Sequence[Output],
-    variables: Sequence[str],
-    definitions: Sequence[tuple[str, sympy.Expr]] = (),
-    where: str = "",
-) -> VectorFunction:
-    """A :class:`VectorFunction`, shared by every request with equal outputs, variables,
-    definitions and context (a bounded process-wide cache: repeated runs of one model, or
-    models that differ elsewhere, compile each function once).
-
-    Expressions that differ only in their numbers (a model's parameters are substituted as
-    numbers, and a campaign varies them) share the generated code: the numbers become
-    placeholders (:func:`abstract_numbers`), the code is generated once per shape and each
-    request binds its own numbers (:meth:`VectorFunction.bind`), which gives the same values
-    as code with the numbers written in."""
-    key = (tuple(outputs), tuple(variables), tuple(definitions), where)
-    hit = _EXACT.get(key)
-    if hit is not None:
-        return hit
-    _check_defined_outputs(outputs, definitions, where)
-    shape, shape_defs, values = abstract_numbers(key[0], key[2])
-    if not values:
-        fn = _compile_cached(key[0], key[1], key[2], where)
-    else:
-        try:
-            fn = _compile_cached(shape, key[1], shape_defs, where, tuple(values)).bind(key[0], key[2], values)
-        except Exception:  # a shape the printers refuse: generate the code with the numbers in
-            fn = _compile_cached(key[0], key[1], key[2], where)
-    if len(_EXACT) >= 4096:
-        _EXACT.clear()
-    _EXACT[key] = fn
-    return fn
-
-
-#: Compiled functions by their exact expressions (numbers included).
-_EXACT: dict[Any, VectorFunction] = {}
-
-
-def abstract_numbers(
-    outputs: tuple[Output, ...], definitions: tuple[tuple[str, sympy.Expr], ...]
-) -> tuple[tuple[Output, ...], tuple[tuple[str, sympy.Expr], ...], dict[str, float]]:
-    """``outputs`` and ``definitions`` with each distinct floating-point number replaced by a
-    placeholder symbol ``_k0``, ``_k1``, ... (in order of first appearance), and the numbers by
-    placeholder. Exponents stay numbers (the printer writes integer and half powers its own
-    way), and so do integers and rationals (part of an expression's shape)."""
-    found: dict[float, sympy.Symbol] = {}
-    values: dict[str, float] = {}
-
-    def walk(expr: sympy.Basic) -> None:
-        if isinstance(expr, sympy.Float):
-            value = float(expr)
-            if value not in found and math.isfinite(value):
-                name = f"_k{len(found)}"
-                found[value] = sympy.Symbol(name, real=True)
-                values[name] = value
-            return
-        if isinstance(expr, sympy.Pow):
-            walk(expr.base)
-            return
-        for arg in expr.args:
-            walk(arg)
-
-    for o in outputs:
-        walk(o.sym)
-    for _, expr in definitions:
-        walk(expr)
-    if not found:
-        return outputs, definitions, {}
-
-    def replace(expr: sympy.Basic) -> sympy.Basic:
-        if isinstance(expr, sympy.Float):
-            return found.get(float(expr), expr)
-        if isinstance(expr, sympy.Pow):
-            return sympy.Pow(replace(expr.base), expr.exp, evaluate=False)
-        if not expr.args:
-            return expr
-        args = [replace(a) for a in expr.args]
-        try:  # unevaluated: the tree keeps its shape (no re-sorting around the placeholders)
-            return expr.func(*args, evaluate=False)
-        except TypeError:  # a class without that option (a Piecewise branch)
-            return expr.func(*args)
-
-    try:
-        shape = tuple(Output(o.label, o.text, replace(o.sym)) for o in outputs)
-        shape_defs = tuple((n, replace(e)) for n, e in definitions)
-    except Exception:  # sympy may refuse a rebuilt tree: compile the numbers in
-        return outputs, definitions, {}
-    return shape, shape_defs, values
-
-
-def _check_defined_outputs(
+def check_defined_outputs(
     outputs: Sequence[Output], definitions: Sequence[tuple[str, sympy.Expr]], where: str
 ) -> None:
     """Parameters substituted as numbers can make an expression undefined (``1/(k - 1)``

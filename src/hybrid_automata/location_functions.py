@@ -22,7 +22,8 @@ import numpy as np
 import sympy
 
 from .affine_flow import affine_rows, affine_split
-from .codegen import Output, VectorFunction, compile_vector, describe_point
+from .code_cache import compile_vector
+from .codegen import Output, VectorFunction, describe_point
 from .errors import EvaluationError
 from .expressions import Atom, condition_atoms
 from .model import FloatArray

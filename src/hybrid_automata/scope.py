@@ -13,7 +13,8 @@ from typing import TYPE_CHECKING, Any
 
 import sympy
 
-from .codegen import Output, compile_vector
+from .code_cache import compile_vector
+from .codegen import Output
 from .errors import EvaluationError
 from .expressions import Expression
 from .model import FloatArray

@@ -10,8 +10,9 @@ import sympy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hybrid_automata import codegen
-from hybrid_automata.codegen import Output, VectorFunction, compile_vector
+from hybrid_automata import code_cache
+from hybrid_automata.code_cache import compile_vector
+from hybrid_automata.codegen import Output, VectorFunction
 from hybrid_automata.errors import EvaluationError
 
 x, v, z = sympy.symbols("x v z", real=True)
@@ -35,9 +36,9 @@ def _close(a: list[float], b: list[float]) -> bool:
 def test_numbers_share_the_generated_code_and_give_the_written_in_values() -> None:
     definitions = [("z", sympy.Float(0.25) * v)]
     first = compile_vector(_outputs(0.8, 3.0), ("x", "v"), definitions)
-    misses = codegen._compile_cached.cache_info().misses
+    misses = code_cache._compile_cached.cache_info().misses
     second = compile_vector(_outputs(0.61, -2.5), ("x", "v"), definitions)
-    assert codegen._compile_cached.cache_info().misses == misses  # no new code generated
+    assert code_cache._compile_cached.cache_info().misses == misses  # no new code generated
     assert compile_vector(_outputs(0.61, -2.5), ("x", "v"), definitions) is second  # exact hit
     for fn, (k, c) in ((first, (0.8, 3.0)), (second, (0.61, -2.5))):
         written = VectorFunction(_outputs(k, c), ("x", "v"), definitions)  # numbers in the code
@@ -55,8 +56,8 @@ def test_a_function_does_not_depend_on_what_was_compiled_before() -> None:
     definitions = [("z", sympy.Float(0.25) * v)]
     compile_vector(_outputs(0.8, 3.0), ("x", "v"), definitions)
     after = compile_vector(_outputs(0.37, 1.25), ("x", "v"), definitions)
-    codegen._compile_cached.cache_clear()
-    codegen._EXACT.clear()
+    code_cache._compile_cached.cache_clear()
+    code_cache._EXACT.clear()
     fresh = compile_vector(_outputs(0.37, 1.25), ("x", "v"), definitions)
     assert fresh is not after
     for point in ([2.0, -1.5], [0.3, 4.0], [1e3, 1e-3]):

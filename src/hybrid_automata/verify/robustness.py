@@ -1,6 +1,6 @@
 """STL semantics on a run's sample grid: quantitative (space robustness) and Boolean.
 
-A formula is evaluated on the samples of a :class:`~.sampling.SampleGrid` ``(t_i, loc_i,
+A formula is evaluated on the samples of a :class:`~.sample_grid.SampleGrid` ``(t_i, loc_i,
 y_i)`` in hybrid-time order. The value at sample ``i`` is:
 
 * a comparison: its signed margin (``s`` for ``s >= 0``/``s > 0``, ``-|s|`` for ``==``,

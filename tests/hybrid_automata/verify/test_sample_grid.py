@@ -10,7 +10,7 @@ from examples import bouncing_ball, thermostat, water_tanks
 
 from hybrid_automata.simulate import SimulationOptions, simulate
 from hybrid_automata.trajectory import Trajectory
-from hybrid_automata.verify.sampling import SampleGrid
+from hybrid_automata.verify.sample_grid import SampleGrid
 
 
 def _reference(traj: Trajectory, points: int, max_dt: float | None) -> tuple[np.ndarray, np.ndarray]:

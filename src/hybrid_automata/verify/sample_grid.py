@@ -1,0 +1,210 @@
+"""The checked points of one run: :class:`SampleGrid`.
+
+Every checked point in hybrid-time order: on each flow segment the integrator's points,
+``points`` uniformly spaced points and (with ``max_dt``) points at most ``max_dt`` apart; at
+each jump instant both sides of the jump: the source location at ``state_before`` and the
+target at ``state_after``. Times are therefore non-decreasing and a jump instant appears (at
+least) twice, pre-jump sample first. The grid of all segments is built at once, and the
+dense outputs of all RK segments are evaluated in one array expression (per segment, or per
+point, only where a segment's dense output is of another kind or does not take arrays).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..dense_output import many_segments_values
+from ..model import FloatArray
+from ..trajectory import Segment, Trajectory
+
+__all__ = ["IntArray", "SampleGrid"]
+
+IntArray = NDArray[np.int64]
+
+
+@dataclass(frozen=True)
+class SampleGrid:
+    """Checked points in hybrid-time order: ``t`` (s), ``y`` (states, shape ``(n, nvars)``),
+    hybrid index ``j``, segment index ``seg`` (``-1`` for a jump side), location index
+    ``loc`` into ``locations``."""
+
+    t: FloatArray
+    y: FloatArray
+    j: IntArray
+    seg: IntArray
+    loc: IntArray
+    locations: tuple[str, ...]
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def location(self, i: int) -> str:
+        return self.locations[int(self.loc[i])]
+
+    @classmethod
+    def build(cls, traj: Trajectory, points: int = 100, max_dt: float | None = None) -> SampleGrid:
+        names = tuple(dict.fromkeys(s.location for s in traj.segments))
+        index = {n: k for k, n in enumerate(names)}
+        for jp in traj.jumps:
+            for n in (jp.source, jp.target):
+                if n not in index:
+                    index[n] = len(index)
+        nv = len(traj.variables)
+        segments = traj.segments
+        times, owner = _grid_points(segments, points, max_dt)
+        states = _grid_states(segments, times, owner, nv)
+        bounds = np.searchsorted(owner, np.arange(len(segments) + 1))
+        seg_j = np.array([seg.j for seg in segments], dtype=np.int64)
+        seg_loc = np.array([index[seg.location] for seg in segments], dtype=np.int64)
+        ts: list[FloatArray] = []
+        ys: list[FloatArray] = []
+        js: list[IntArray] = []
+        segs: list[IntArray] = []
+        locs: list[IntArray] = []
+        for k in range(len(segments)):
+            if k >= 1 and k - 1 < len(traj.jumps):
+                jp = traj.jumps[k - 1]
+                ts.append(np.array([jp.t, jp.t]))
+                ys.append(np.array([[float(jp.state_before[v]) for v in traj.variables],
+                                    [float(jp.state_after[v]) for v in traj.variables]]).reshape(2, nv))
+                js.append(np.array([jp.j - 1, jp.j], dtype=np.int64))
+                segs.append(np.array([-1, -1], dtype=np.int64))
+                locs.append(np.array([index[jp.source], index[jp.target]], dtype=np.int64))
+            part = slice(int(bounds[k]), int(bounds[k + 1]))
+            ts.append(times[part])
+            ys.append(states[part])
+            js.append(seg_j[owner[part]])
+            segs.append(owner[part])
+            locs.append(seg_loc[owner[part]])
+        return cls(np.concatenate(ts), np.vstack(ys), np.concatenate(js).astype(np.int64),
+                   np.concatenate(segs).astype(np.int64), np.concatenate(locs).astype(np.int64),
+                   tuple(index))
+
+
+def _grid_points(
+    segments: Sequence[Segment], points: int, max_dt: float | None
+) -> tuple[FloatArray, IntArray]:
+    """The sample times of all segments, flat and in segment order, and each one's segment:
+    per segment its solver points and ``points`` equally spaced times (and a spacing of at
+    most ``max_dt``), sorted, without repeats, within the segment (:func:`_segment_grid`; the
+    same numbers, computed for all segments at once when there is no ``max_dt``)."""
+    if max_dt is not None or not segments or points < 2:
+        grids = [_segment_grid(seg, points, max_dt) for seg in segments]
+        ks = [np.full(len(g), k, dtype=np.int64) for k, g in enumerate(grids)]
+        return (np.concatenate(grids) if grids else np.empty(0),
+                np.concatenate(ks) if ks else np.empty(0, dtype=np.int64))
+    t0 = np.array([seg.t_start for seg in segments])
+    t1 = np.array([seg.t_end for seg in segments])
+    spans = t1 > t0
+    # np.linspace(t0, t1, points) per segment with its operations: i * step + t0, the end exact
+    lin = np.arange(points)[None, :] * ((t1 - t0) / (points - 1))[:, None] + t0[:, None]
+    lin[:, -1] = t1
+    own = [seg.ts for seg in segments]
+    counts = [len(o) for o in own]
+    times = np.concatenate([*own, lin[spans].ravel()])
+    which = np.concatenate(
+        [np.repeat(np.arange(len(segments)), counts), np.repeat(np.flatnonzero(spans), points)]
+    )
+    keep = spans[which] & (times >= t0[which]) & (times <= t1[which])
+    times, which = times[keep], which[keep]
+    order = np.lexsort((times, which))
+    times, which = times[order], which[order]
+    fresh = np.ones(len(times), dtype=bool)
+    fresh[1:] = (times[1:] != times[:-1]) | (which[1:] != which[:-1])
+    times, which = times[fresh], which[fresh]
+    if not spans.all():  # a segment of no duration: its start time alone
+        still = np.flatnonzero(~spans)
+        times = np.concatenate([times, t0[still]])
+        which = np.concatenate([which, still])
+        order = np.argsort(which, kind="stable")
+        times, which = times[order], which[order]
+    return times, which.astype(np.int64)
+
+
+def _grid_states(segments: Sequence[Segment], times: FloatArray, owner: IntArray, nv: int) -> FloatArray:
+    """The states at the flat sample times ``times`` of segments ``owner`` (as :func:`_states` for
+    each segment: its own end points exactly, the dense output inside), the dense outputs of
+    all RK segments evaluated together
+    (:func:`~hybrid_automata.dense_output.many_segments_values`)."""
+    out = np.empty((len(times), nv))
+    if not len(times):
+        return out
+    t0 = np.array([seg.t_start for seg in segments])[owner]
+    t1 = np.array([seg.t_end for seg in segments])[owner]
+    inner = (times > t0) & (times < t1)
+    starts = np.array([seg.ys[0] for seg in segments]).reshape(len(segments), nv)
+    ends = np.array([seg.ys[-1] for seg in segments]).reshape(len(segments), nv)
+    before, after = ~inner & (times <= t0), ~inner & (times >= t1)
+    out[before] = starts[owner[before]]
+    out[after] = ends[owner[after]]
+    if not inner.any():
+        return out
+    bounds = np.searchsorted(owner, np.arange(len(segments) + 1))
+    parts = [slice(int(bounds[k]), int(bounds[k + 1])) for k in range(len(segments))]
+    dense = [k for k, seg in enumerate(segments)
+             if len(seg.ts) > 1 and seg.dense is not None and inner[parts[k]].any()]
+    inside = [times[parts[k]][inner[parts[k]]] for k in dense]
+    found = many_segments_values([segments[k].dense for k in dense], inside)
+    batched = dict(zip(dense, found, strict=True)) if found is not None else {}
+    for k, seg in enumerate(segments):
+        mask = inner[parts[k]]
+        if not mask.any():
+            continue
+        values = batched.get(k)
+        if values is None:
+            values = _states(seg, times[parts[k]], nv)[mask]
+        block = out[parts[k]]  # a view: writing into it writes ``out``
+        block[mask] = values
+    return out
+
+
+def _segment_grid(seg: Segment, points: int, max_dt: float | None) -> FloatArray:
+    if not seg.t_end > seg.t_start:
+        return np.array([seg.t_start])
+    grid = np.union1d(seg.ts, np.linspace(seg.t_start, seg.t_end, points))
+    if max_dt is not None:
+        n = math.ceil((seg.t_end - seg.t_start) / max_dt) + 1
+        grid = np.union1d(grid, np.linspace(seg.t_start, seg.t_end, n))
+    return grid[(grid >= seg.t_start) & (grid <= seg.t_end)]
+
+
+def _states(seg: Segment, grid: FloatArray, nv: int) -> FloatArray:
+    """States at ``grid``: one dense-output call; the segment's own end points exactly."""
+    out = np.empty((len(grid), nv))
+    inner = (grid > seg.t_start) & (grid < seg.t_end)
+    out[~inner & (grid <= seg.t_start)] = seg.ys[0]
+    out[~inner & (grid >= seg.t_end)] = seg.ys[-1]
+    if not inner.any():
+        return out
+    tin = grid[inner]
+    if len(seg.ts) == 1:
+        out[inner] = seg.ys[0]
+        return out
+    values: Any = None
+    if seg.dense is not None:
+        values = _dense_many(seg.dense, tin)
+        if values is not None and values.shape == (nv, len(tin)):
+            values = values.T
+        elif values is None or values.shape != (len(tin), nv):
+            values = np.array([seg.state_at(float(t)) for t in tin]).reshape(len(tin), nv)
+    else:
+        values = np.column_stack([np.interp(tin, seg.ts, seg.ys[:, k]) for k in range(nv)])
+    out[inner] = values
+    return out
+
+
+def _dense_many(dense: Any, tt: FloatArray) -> Any:
+    """``dense`` at all of ``tt`` in one call (an ``OdeSolution`` and the simulator's
+    ``PiecewiseDense`` take arrays and return ``(n, len(tt))``), or ``None`` when it does not
+    take arrays."""
+    try:
+        values = np.asarray(dense(tt), dtype=float)
+    except (TypeError, ValueError, IndexError):
+        return None
+    return values if values.ndim == 2 and values.shape[1] == len(tt) else None
