@@ -151,6 +151,7 @@ class PointView:
         self._slope: dict[str, float] = {}
         self._scale_row: list[float] | None = None
         self._ahead_row: list[float] | None = None
+        self._exact_row: list[float] | None = None
         self._row: list[float] | None = None
 
     # -- raw quantities -------------------------------------------------------------------
@@ -222,7 +223,9 @@ class PointView:
             slot = self._slot(atom)
             mask = self.loc.functions.affine_mask if slot is not None else None
             if slot is not None and mask is not None and mask[slot]:  # the difference in closed form
-                d = self.loc.functions.affine_slopes(dy)[slot]
+                if self._exact_row is None:  # all atoms in one product
+                    self._exact_row = self.loc.functions.affine_slopes(dy)
+                d = self._exact_row[slot]
                 self._slope[key] = d if math.isfinite(d) else 0.0
                 return self._slope[key]
             if slot is not None and self._ahead_row is None:  # all atoms in one call

@@ -52,15 +52,16 @@ def compile_vector(
     hit = _EXACT.get(key)
     if hit is not None:
         return hit
-    check_defined_outputs(outputs, definitions, where)
     shape, shape_defs, values = abstract_numbers(key[0], key[2])
-    if not values:
-        fn = _compile_cached(key[0], key[1], key[2], where)
-    else:
+    fn: VectorFunction | None = None
+    if values:
+        check_defined_outputs(outputs, definitions, where)  # the shape has no numbers to check
         try:
             fn = _compile_cached(shape, key[1], shape_defs, where, tuple(values)).bind(key[0], key[2], values)
         except Exception:  # a shape the printers refuse: generate the code with the numbers in
-            fn = _compile_cached(key[0], key[1], key[2], where)
+            fn = None
+    if fn is None:
+        fn = _compile_cached(key[0], key[1], key[2], where)
     if len(_EXACT) >= 4096:
         _EXACT.clear()
     _EXACT[key] = fn

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 import scipy.optimize
 
-from .dense_output import step_spans
+from .dense_output import rk_arrays, step_spans
 from .events import SegmentEvent
 from .stepping import point_evaluator
 
@@ -196,9 +196,9 @@ def _step_states(
     kind = type(interps[0]).__name__
     if not all(type(i).__name__ == kind for i in chosen):
         return None
-    if kind == "RkDenseOutput":
-        h, Q = np.array([i.h for i in chosen]), np.array([i.Q for i in chosen])
-        states = _rk_states((h, Q, np.array([i.y_old for i in chosen])), times, a, b, k)
+    stack = rk_arrays(chosen) if kind == "RkDenseOutput" else None
+    if stack is not None:
+        states = _rk_states(stack[1:], times, a, b, k)
     elif kind == "Dop853DenseOutput":
         states = _dop853_states(chosen, times)
     else:
@@ -225,7 +225,7 @@ def _powers(k: int, order: int) -> np.ndarray:
 
 
 def _rk_states(
-    parts: tuple[np.ndarray, np.ndarray, np.ndarray], times: np.ndarray, a: np.ndarray, b: np.ndarray, k: int
+    parts: tuple[np.ndarray, ...], times: np.ndarray, a: np.ndarray, b: np.ndarray, k: int
 ) -> np.ndarray:
     """States (m, n_vars, k + 1) of RK steps (``h``, ``Q``, ``y_old`` stacked over them) at
     ``times`` (their ``k + 1`` samples, from ``a`` to ``b``): ``y_old + h Q [x, x^2, ...]``.

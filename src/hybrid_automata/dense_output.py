@@ -16,6 +16,7 @@ __all__ = [
     "StepSpans",
     "dense_bytes",
     "many_segments_values",
+    "rk_arrays",
     "rk_stack",
     "solution_values",
     "step_spans",
@@ -24,10 +25,15 @@ __all__ = [
 
 def rk_stack(sol: Any) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None:
     """``(t_old, h, Q, y_old)`` of an ``OdeSolution`` whose pieces are all RK23/RK45
-    interpolants (``y = y_old + h Q [x, x^2, ...]``, ``x = (t - t_old) / h``), stacked over
-    the steps (shapes (m,), (m,), (m, n_vars, order + 1), (m, n_vars)); ``None`` for other
-    interpolants. Not kept: a recorded trajectory's memory stays that of its interpolants."""
-    interps = getattr(sol, "interpolants", None)
+    interpolants (:func:`rk_arrays`); ``None`` for other interpolants. Not kept: a recorded
+    trajectory's memory stays that of its interpolants."""
+    return rk_arrays(getattr(sol, "interpolants", None) or [])
+
+
+def rk_arrays(interps: Sequence[Any]) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None:
+    """``(t_old, h, Q, y_old)`` of RK23/RK45 interpolants (``y = y_old + h Q [x, x^2, ...]``,
+    ``x = (t - t_old) / h``), stacked over the steps (shapes (m,), (m,), (m, n_vars,
+    order + 1), (m, n_vars)); ``None`` when there are none or one is of another kind."""
     if not interps or not all(type(i).__name__ == "RkDenseOutput" for i in interps):
         return None
     return (
@@ -36,6 +42,15 @@ def rk_stack(sol: Any) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] 
         np.array([i.Q for i in interps]),
         np.array([i.y_old for i in interps]),
     )
+
+
+def _rk_values(stack: tuple[FloatArray, ...], seg: np.ndarray, ts: FloatArray) -> FloatArray:
+    """Values (n, n_vars) at ``ts`` of the RK steps ``seg`` of a :func:`rk_arrays` stack."""
+    t_old, h, Q, y_old = stack
+    x = (ts - t_old[seg]) / h[seg]
+    powers = np.cumprod(np.repeat(x[:, None], Q.shape[2], axis=1), axis=1)  # (n, order + 1)
+    values: FloatArray = y_old[seg] + h[seg, None] * np.einsum("nvo,no->nv", Q[seg], powers)
+    return values
 
 
 @dataclass(frozen=True)
@@ -115,13 +130,9 @@ def solution_values(sol: Any, ts: FloatArray) -> FloatArray:
     ts = np.asarray(ts, dtype=float)
     if stack is None or not getattr(sol, "ascending", True):
         return np.asarray(sol(ts), dtype=float)
-    t_old, h, Q, y_old = stack
     seg = np.searchsorted(sol.ts, ts, side=sol.side) - 1
-    seg = np.clip(seg, 0, len(h) - 1)
-    x = (ts - t_old[seg]) / h[seg]
-    powers = np.cumprod(np.repeat(x[:, None], Q.shape[2], axis=1), axis=1)  # (n, order + 1)
-    values = y_old[seg] + h[seg, None] * np.einsum("nvo,no->nv", Q[seg], powers)
-    return np.ascontiguousarray(values.T)
+    seg = np.clip(seg, 0, len(stack[1]) - 1)
+    return np.ascontiguousarray(_rk_values(stack, seg, ts).T)
 
 
 def many_segments_values(denses: Sequence[Any], points: Sequence[FloatArray]) -> list[FloatArray] | None:
@@ -139,25 +150,19 @@ def many_segments_values(denses: Sequence[Any], points: Sequence[FloatArray]) ->
             if not found or not getattr(piece, "ascending", True):
                 return None
             interps.extend(found)
-    if not interps or not all(type(i).__name__ == "RkDenseOutput" for i in interps):
+    stack = rk_arrays(interps)
+    if stack is None:
         return None
     counts = [len(p) for p in points]
     if not sum(counts):
-        return [np.empty((0, len(interps[0].y_old))) for _ in points]
+        return [np.empty((0, stack[3].shape[1])) for _ in points]
     ends = [*first[1:], len(interps)]
-    t_old = np.array([i.t_old for i in interps])
-    h = np.array([i.h for i in interps])
-    Q = np.array([i.Q for i in interps])
-    y_old = np.array([i.y_old for i in interps])
     ts = np.concatenate(points)
     # The step of a point: the last one starting before it (as OdeSolution's side="left"),
     # kept within the point's own segment.
-    seg = np.searchsorted(t_old, ts, side="left") - 1
+    seg = np.searchsorted(stack[0], ts, side="left") - 1
     seg = np.clip(seg, np.repeat(first, counts), np.repeat(ends, counts) - 1)
-    x = (ts - t_old[seg]) / h[seg]
-    powers = np.cumprod(np.repeat(x[:, None], Q.shape[2], axis=1), axis=1)
-    values = y_old[seg] + h[seg, None] * np.einsum("nvo,no->nv", Q[seg], powers)
-    return np.split(values, np.cumsum(counts)[:-1])
+    return np.split(_rk_values(stack, seg, ts), np.cumsum(counts)[:-1])
 
 
 class PiecewiseDense:

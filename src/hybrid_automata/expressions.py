@@ -553,8 +553,7 @@ def parse_expression(
             raise ExpressionSyntaxError(f"{where + ': ' if where else ''}non-finite number {text!r}")
         return Expression(repr(text), sympy.Float(text) if isinstance(text, float) else sympy.Integer(text))
     stripped = text.strip() if isinstance(text, str) else text
-    names = None if known is None else frozenset(known)
-    key = ("expression", stripped, names) if isinstance(stripped, str) else None  # other types raise below
+    key, names = _parse_key("expression", stripped, known)
     hit = _PARSED.get(key) if key is not None else None
     if hit is not None:
         return hit
@@ -578,8 +577,7 @@ def parse_condition(text: str | bool, known: Iterable[str] | None = None, where:
     if isinstance(text, bool):
         return And(()) if text else Or(())
     stripped = text.strip() if isinstance(text, str) else text
-    names = None if known is None else frozenset(known)
-    key = ("condition", stripped, names) if isinstance(stripped, str) else None  # other types raise below
+    key, names = _parse_key("condition", stripped, known)
     hit = _PARSED.get(key) if key is not None else None
     if hit is not None:
         return hit
@@ -598,6 +596,15 @@ def parse_condition(text: str | bool, known: Iterable[str] | None = None, where:
 #: immutable and do not depend on ``where`` (which only words errors), so a spec loaded again
 #: (a campaign loads it once per example) is not parsed again. Failures are not remembered.
 _PARSED: dict[tuple[str, str, frozenset[str] | None], Any] = {}
+
+
+def _parse_key(
+    kind: str, text: Any, known: Iterable[str] | None
+) -> tuple[tuple[str, str, frozenset[str] | None] | None, frozenset[str] | None]:
+    """The :data:`_PARSED` key of a text (``None`` for a non-text, which raises below) and the
+    known names as a set."""
+    names = None if known is None else frozenset(known)
+    return ((kind, text, names) if isinstance(text, str) else None), names
 
 
 def _remember(key: tuple[str, str, frozenset[str] | None] | None, value: Any) -> Any:

@@ -108,7 +108,6 @@ class LocationFunctions:
         self._scales_fn: VectorFunction | None = None
         self._scales_failed = False
         self._scales_memo: tuple[float, bytes, list[float]] = (math.nan, b"", [])
-        self._slope_rows: tuple[FloatArray, FloatArray, list[bool]] | bool | None = False
 
     # -- building -------------------------------------------------------------------------
     def vector(self, outputs: Sequence[Output], where: str | None = None) -> VectorFunction:
@@ -159,29 +158,26 @@ class LocationFunctions:
     @property
     def affine_mask(self) -> list[bool] | None:
         """Per atom, whether it is affine (:attr:`affine_atoms`); ``None`` when none is."""
-        rows = self._affine_slope_rows()
+        rows = self._slope_rows
         return rows[2] if rows is not None else None
 
     def affine_slopes(self, dy: FloatArray) -> list[float]:
         """``ds/dt = c . dy + e`` of every atom along the tangent ``dy``: exact for the affine
         atoms (:attr:`affine_mask`; the others read 0 there and must not be used). Requires
         some affine atom."""
-        rows = self._affine_slope_rows()
+        rows = self._slope_rows
         assert rows is not None
         C, e, _ = rows
         out: list[float] = (C @ dy + e).tolist()
         return out
 
-    def _affine_slope_rows(self) -> tuple[FloatArray, FloatArray, list[bool]] | None:
-        if self._slope_rows is False:
-            C, e, affine = self.affine_atoms
-            if not affine.any():
-                self._slope_rows = None
-            else:
-                keep = affine[:, None]
-                self._slope_rows = (np.where(keep, C, 0.0), np.where(affine, e, 0.0), affine.tolist())
-        assert self._slope_rows is not True
-        return self._slope_rows or None
+    @functools.cached_property
+    def _slope_rows(self) -> tuple[FloatArray, FloatArray, list[bool]] | None:
+        """``(C, e, mask)`` of :attr:`affine_atoms` with the rows of non-affine atoms zero."""
+        C, e, affine = self.affine_atoms
+        if not affine.any():
+            return None
+        return np.where(affine[:, None], C, 0.0), np.where(affine, e, 0.0), affine.tolist()
 
     @property
     def atoms_function(self) -> VectorFunction:

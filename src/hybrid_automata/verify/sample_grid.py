@@ -91,40 +91,37 @@ def _grid_points(
     segments: Sequence[Segment], points: int, max_dt: float | None
 ) -> tuple[FloatArray, IntArray]:
     """The sample times of all segments, flat and in segment order, and each one's segment:
-    per segment its solver points and ``points`` equally spaced times (and a spacing of at
-    most ``max_dt``), sorted, without repeats, within the segment (:func:`_segment_grid`; the
-    same numbers, computed for all segments at once when there is no ``max_dt``)."""
-    if max_dt is not None or not segments or points < 2:
-        grids = [_segment_grid(seg, points, max_dt) for seg in segments]
-        ks = [np.full(len(g), k, dtype=np.int64) for k, g in enumerate(grids)]
-        return (np.concatenate(grids) if grids else np.empty(0),
-                np.concatenate(ks) if ks else np.empty(0, dtype=np.int64))
+    per segment its solver points, ``points`` equally spaced times and (with ``max_dt``)
+    times at most ``max_dt`` apart, sorted, without repeats, within the segment; a segment of
+    no duration has its start time alone."""
+    if not segments:
+        return np.empty(0), np.empty(0, dtype=np.int64)
     t0 = np.array([seg.t_start for seg in segments])
-    t1 = np.array([seg.t_end for seg in segments])
-    spans = t1 > t0
+    t1 = np.maximum(np.array([seg.t_end for seg in segments]), t0)
+    every = np.arange(len(segments))
     # np.linspace(t0, t1, points) per segment with its operations: i * step + t0, the end exact
-    lin = np.arange(points)[None, :] * ((t1 - t0) / (points - 1))[:, None] + t0[:, None]
-    lin[:, -1] = t1
-    own = [seg.ts for seg in segments]
-    counts = [len(o) for o in own]
-    times = np.concatenate([*own, lin[spans].ravel()])
-    which = np.concatenate(
-        [np.repeat(np.arange(len(segments)), counts), np.repeat(np.flatnonzero(spans), points)]
-    )
-    keep = spans[which] & (times >= t0[which]) & (times <= t1[which])
+    if points >= 2:
+        lin = np.arange(points)[None, :] * ((t1 - t0) / (points - 1))[:, None] + t0[:, None]
+        lin[:, -1] = t1
+    else:
+        lin = t0[:, None][:, :points]
+    pieces = [seg.ts for seg in segments] + [lin.ravel()]
+    owners = [np.full(len(seg.ts), k) for k, seg in enumerate(segments)] + [np.repeat(every, lin.shape[1])]
+    if max_dt is not None:
+        for k in np.flatnonzero(t1 > t0):
+            extra = np.linspace(t0[k], t1[k], math.ceil((t1[k] - t0[k]) / max_dt) + 1)
+            pieces.append(extra)
+            owners.append(np.full(len(extra), k))
+    pieces.append(t0)  # the start of every segment (the only time of one of no duration)
+    owners.append(every)
+    times, which = np.concatenate(pieces), np.concatenate(owners)
+    keep = (times >= t0[which]) & (times <= t1[which])
     times, which = times[keep], which[keep]
     order = np.lexsort((times, which))
     times, which = times[order], which[order]
     fresh = np.ones(len(times), dtype=bool)
     fresh[1:] = (times[1:] != times[:-1]) | (which[1:] != which[:-1])
-    times, which = times[fresh], which[fresh]
-    if not spans.all():  # a segment of no duration: its start time alone
-        still = np.flatnonzero(~spans)
-        times = np.concatenate([times, t0[still]])
-        which = np.concatenate([which, still])
-        order = np.argsort(which, kind="stable")
-        times, which = times[order], which[order]
-    return times, which.astype(np.int64)
+    return times[fresh], which[fresh].astype(np.int64)
 
 
 def _grid_states(segments: Sequence[Segment], times: FloatArray, owner: IntArray, nv: int) -> FloatArray:
@@ -162,16 +159,6 @@ def _grid_states(segments: Sequence[Segment], times: FloatArray, owner: IntArray
         block = out[parts[k]]  # a view: writing into it writes ``out``
         block[mask] = values
     return out
-
-
-def _segment_grid(seg: Segment, points: int, max_dt: float | None) -> FloatArray:
-    if not seg.t_end > seg.t_start:
-        return np.array([seg.t_start])
-    grid = np.union1d(seg.ts, np.linspace(seg.t_start, seg.t_end, points))
-    if max_dt is not None:
-        n = math.ceil((seg.t_end - seg.t_start) / max_dt) + 1
-        grid = np.union1d(grid, np.linspace(seg.t_start, seg.t_end, n))
-    return grid[(grid >= seg.t_start) & (grid <= seg.t_end)]
 
 
 def _states(seg: Segment, grid: FloatArray, nv: int) -> FloatArray:
