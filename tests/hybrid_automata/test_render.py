@@ -1,21 +1,16 @@
-"""DOT/SVG/PNG rendering: structure read back with pydot, escaping through real Graphviz,
-determinism, the matplotlib fallback without ``dot``, dot failures and lazy imports."""
+"""Rendering to bytes and files: escaping through real Graphviz, formats, dot failures, the
+matplotlib fallback without ``dot`` and lazy imports."""
 
 from __future__ import annotations
 
-import html
-import os
-import re
 import shutil
 import subprocess
 import sys
 import textwrap
 import xml.etree.ElementTree as ET
 from pathlib import Path
-from typing import Any
 
 import networkx as nx
-import pydot
 import pytest
 
 from hybrid_automata.errors import HybridAutomatonError, InvalidOptionError
@@ -30,154 +25,14 @@ from hybrid_automata.render import (
     write_diagram,
 )
 from tests.hybrid_automata.examples import bouncing_ball
+from tests.hybrid_automata.render_helpers import NASTY, ROOT, kinematic_states, nasty_graph, parse
 
-ROOT = Path(__file__).resolve().parents[2]
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 SVG_NS = "{http://www.w3.org/2000/svg}"
 needs_dot = pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz dot is not installed")
 
-#: Each edge's label names its target (paper §IV): β → q0, α → q1, θ → q2, π → q3.
-BY_TARGET = {"q0": "β", "q1": "α", "q2": "θ", "q3": "π"}
 
-
-def kinematic_states(states: tuple[str, ...]) -> HybridAutomaton:
-    """The shape of the paper's Figs. 2/3: complete among ``states`` (no self-loops)."""
-    gammas = tuple(f"gamma_{q}" for q in states)
-    return HybridAutomaton(
-        name=f"{len(states)}-states",
-        variables=gammas,
-        locations=tuple(location_from_text(q, {g: "0" for g in gammas}, f"gamma_{q} >= 1") for q in states),
-        edges=tuple(
-            edge_from_text(s, t, BY_TARGET[t], f"gamma_{s} <= 1", {f"gamma_{t}": "1"})
-            for s in states
-            for t in states
-            if s != t
-        ),
-        initial_location="q0",
-        initial_state=dict.fromkeys(gammas, 2.0),
-        labels=tuple(BY_TARGET[q] for q in states),
-    )
-
-
-def unquote(s: str) -> str:
-    """A DOT ID/attribute value as text: strip quotes (undoing \\" and \\\\) or HTML brackets."""
-    if len(s) >= 2 and s[0] == s[-1] == '"':
-        return s[1:-1].replace('\\"', '"').replace("\\\\", "\\")
-    if len(s) >= 2 and s[0] == "<" and s[-1] == ">":
-        return s[1:-1]
-    return s
-
-
-def parse(dot_text: str) -> pydot.Dot:
-    graphs = pydot.graph_from_dot_data(dot_text)
-    assert graphs is not None and len(graphs) == 1
-    return graphs[0]
-
-
-def nodes(g: pydot.Dot) -> dict[str, dict[str, Any]]:
-    return {
-        unquote(n.get_name()): n.get_attributes()
-        for n in g.get_nodes()
-        if n.get_name() not in ("graph", "node", "edge")
-    }
-
-
-def edges(g: pydot.Dot) -> list[tuple[str, str, str | None]]:
-    out = []
-    for e in g.get_edges():
-        label = e.get("label")
-        text = None if label is None else unquote(label)
-        out.append((unquote(e.get_source()), unquote(e.get_destination()), text))
-    return out
-
-
-def html_text(label: str) -> str:
-    """The visible text of an HTML-like label: tags dropped, entities decoded."""
-    return html.unescape(re.sub(r"<BR/>", "\n", re.sub(r"<(?!BR/>)[^>]*>", " ", unquote(label))))
-
-
-# -- structure ------------------------------------------------------------------------------
-
-
-def test_fig3_structure_labels_by_target_and_initial_marker() -> None:
-    g = parse(to_dot(kinematic_states(("q0", "q1", "q3"))))
-    ns = nodes(g)
-    assert set(ns) == {"_initial", "q0", "q1", "q3"}
-    assert ns["_initial"]["shape"] == "point"
-    assert {ns[q]["shape"] for q in ("q0", "q1", "q3")} == {"ellipse"}
-    assert {unquote(ns[q]["label"]) for q in ("q0", "q1", "q3")} == {"q0", "q1", "q3"}
-    es = edges(g)
-    assert ("_initial", "q0", None) in es
-    assert [e for e in es if e[0] == "_initial"] == [("_initial", "q0", None)]
-    assert sorted(e for e in es if e[0] != "_initial") == sorted(
-        [
-            ("q0", "q1", "α"),
-            ("q0", "q3", "π"),
-            ("q1", "q0", "β"),
-            ("q1", "q3", "π"),
-            ("q3", "q0", "β"),
-            ("q3", "q1", "α"),
-        ]
-    )
-
-
-def test_fig2_has_twelve_edges_labelled_by_target() -> None:
-    g = parse(to_dot(kinematic_states(("q0", "q1", "q2", "q3"))))
-    es = [e for e in edges(g) if e[0] != "_initial"]
-    assert len(es) == 12
-    assert len({(s, t) for s, t, _ in es}) == 12
-    assert all(s != t and label == BY_TARGET[t] for s, t, label in es)
-
-
-def test_labels_detail_shows_no_guards_and_guards_detail_does() -> None:
-    m = bouncing_ball()
-    labels_only = parse(to_dot(m, "labels"))
-    assert edges(labels_only)[-1] == ("fall", "fall", "bounce")
-    guards = parse(to_dot(m, "guards"))
-    label = guards.get_edges()[-1].get("label")
-    assert html_text(label).split("\n") == ["bounce", "[x <= 0 and v < 0]"]
-    assert unquote(nodes(guards)["fall"]["label"]) == "fall"
-
-
-def test_full_detail_shows_flows_invariants_resets_and_priorities() -> None:
-    m = bouncing_ball().with_changes(
-        edges=(edge_from_text("fall", "fall", "bounce", "x <= 0 and v < 0", {"v": "-e*v"}, priority=3),)
-    )
-    g = parse(to_dot(m, "full"))
-    node = nodes(g)["fall"]
-    assert node["shape"] == "box" and node["style"] == "rounded"
-    text = html_text(node["label"])
-    for piece in ("fall", "x' = v", "v' = -g", "inv: x >= 0"):
-        assert piece in text
-    edge_text = html_text(g.get_edges()[-1].get("label")).split("\n")
-    assert edge_text == ["bounce", "[x <= 0 and v < 0]", "v := -e*v", "priority 3"]
-
-
-def test_unlabelled_unguarded_edge_has_no_label_attribute() -> None:
-    m = HybridAutomaton(
-        name="m",
-        variables=("x",),
-        locations=(location_from_text("a", {"x": "1"}), location_from_text("b", {"x": "0"})),
-        edges=(edge_from_text("a", "b"),),
-        initial_location="a",
-        initial_state={"x": 0.0},
-    )
-    for detail in ("labels", "guards", "full"):
-        assert edges(parse(to_dot(m, detail)))[-1] == ("a", "b", None)
-
-
-def test_label_display_map_is_drawn() -> None:
-    m = HybridAutomaton(
-        name="m",
-        variables=("x",),
-        locations=(location_from_text("q0", {"x": "1"}), location_from_text("q1", {"x": "-1"})),
-        edges=(edge_from_text("q0", "q1", "alpha", "x >= 1"), edge_from_text("q1", "q0", "beta", "x <= 0")),
-        initial_location="q0",
-        initial_state={"x": 0.0},
-        labels=("alpha", "beta"),
-        metadata={"label_display": {"alpha": "α", "beta": "β"}},
-    )
-    assert sorted(edges(parse(to_dot(m)))[1:]) == [("q0", "q1", "α"), ("q1", "q0", "β")]
+# -- options --------------------------------------------------------------------------------
 
 
 def test_invalid_detail_and_format_are_rejected() -> None:
@@ -204,70 +59,7 @@ def test_format_for_path_without_a_known_extension() -> None:
         format_for_path("fig.jpeg")
 
 
-# -- determinism ----------------------------------------------------------------------------
-
-_PRINT_DOT = textwrap.dedent(
-    """
-    import sys
-    from tests.hybrid_automata.test_render import kinematic_states
-    from hybrid_automata.render import to_dot
-    sys.stdout.buffer.write(to_dot(kinematic_states(("q0", "q1", "q2", "q3")), sys.argv[1]).encode())
-    """
-)
-
-
-@pytest.mark.parametrize("detail", ["labels", "guards", "full"])
-def test_dot_is_byte_identical_twice_and_across_processes(detail: str) -> None:
-    m = kinematic_states(("q0", "q1", "q2", "q3"))
-    here = to_dot(m, detail)
-    assert to_dot(m, detail) == here
-    assert to_dot(kinematic_states(("q0", "q1", "q2", "q3")), detail) == here
-    assert "0x" not in here
-    for seed in ("1", "2"):
-        out = subprocess.run(
-            [sys.executable, "-c", _PRINT_DOT, detail],
-            capture_output=True,
-            cwd=ROOT,
-            env={**os.environ, "PYTHONHASHSEED": seed},
-            check=True,
-        )
-        assert out.stdout == here.encode()
-
-
 # -- escaping -------------------------------------------------------------------------------
-
-NASTY = ['q"0', "a<b>&c", "50%", "{x}", "back\\slash", "tail\\", "θ_β", "π:port"]
-
-
-def nasty_graph() -> nx.MultiDiGraph:
-    """Hand-built graph whose names and texts a model would reject, to stress the quoting."""
-    g = nx.MultiDiGraph(name='n"a<m>e')
-    for i, name in enumerate(NASTY):
-        g.add_node(
-            name,
-            initial=i == 0,
-            flow={"x": f'"{name}" < 1 & 2 > {{3}}'},
-            invariant=f"{name} >= 0",
-            description=f"desc {name}",
-        )
-    for i, (u, v) in enumerate(zip(NASTY, NASTY[1:] + NASTY[:1], strict=True)):
-        g.add_edge(
-            u, v, key=i, display=f'α"{i}"<β>&%{{}}\\', guard=f'{u} <= "1"', reset={"x": "<0>"}, priority=i
-        )
-    return g
-
-
-@pytest.mark.parametrize("detail", ["labels", "guards", "full"])
-def test_nasty_names_round_trip_through_pydot(detail: str) -> None:
-    g = parse(to_dot(nasty_graph(), detail))
-    assert set(nodes(g)) == {*NASTY, "_initial"}
-    es = edges(g)
-    assert ("_initial", 'q"0', None) in es
-    pairs = {(s, t) for s, t, _ in es if s != "_initial"}
-    assert pairs == set(zip(NASTY, NASTY[1:] + NASTY[:1], strict=True))
-    if detail == "labels":
-        expected = {f'α"{i}"<β>&%{{}}\\' for i in range(len(NASTY))}
-        assert {label for s, _, label in es if s != "_initial"} == expected
 
 
 def _svg_texts(svg: bytes) -> list[str]:
@@ -454,12 +246,3 @@ def test_importing_the_framework_does_not_import_pydot_or_matplotlib() -> None:
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
     pydot_modules = [m for m in eval(out.stdout) if m.startswith("pydot")]
     assert pydot_modules == []
-
-
-def test_docstring_examples() -> None:
-    import doctest
-
-    import hybrid_automata.render
-
-    result = doctest.testmod(hybrid_automata.render)
-    assert result.attempted > 0 and result.failed == 0

@@ -1,7 +1,8 @@
 """Pydantic models of the generic spec format, and its JSON Schema.
 
 Every model forbids unknown keys. Expressions are kept as text here (numbers are accepted
-where an expression is expected); :mod:`.build` parses and checks them. The JSON Schema
+where an expression is expected); :mod:`.compilation` parses and checks them
+(for :mod:`.build_automaton`). The JSON Schema
 shipped as ``spec.schema.json`` is generated from these models by :func:`spec_json_schema`
 (a test checks that the shipped file is up to date).
 """

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import dataclasses
 import re
 from typing import Any
 
-import numpy as np
 import pytest
 
+from hybrid_automata.components import Edge, ImplicitAlgebraic, Input, Location, Signal
 from hybrid_automata.errors import (
     DuplicateNameError,
     FlowMismatchError,
@@ -21,47 +20,8 @@ from hybrid_automata.errors import (
     UnknownVariableError,
 )
 from hybrid_automata.expressions import parse_expression
-from hybrid_automata.model import (
-    CallableFlow,
-    Edge,
-    HybridAutomaton,
-    ImplicitAlgebraic,
-    Input,
-    Location,
-    Signal,
-    edge_from_text,
-    location_from_text,
-)
 
-from .examples import bouncing_ball
-
-L = location_from_text
-E = edge_from_text
-
-
-def base(**changes: Any) -> HybridAutomaton:
-    """Three locations q0, q1, q3 over x, v with labels a, b; edits applied on top."""
-    fields: dict[str, Any] = {
-        "name": "m",
-        "variables": ("x", "v"),
-        "locations": (
-            L("q0", {"x": "v", "v": "-g"}, "x >= 0"),
-            L("q1", {"x": "0", "v": "0"}),
-            L("q3", {"x": "1", "v": "0"}),
-        ),
-        "edges": (
-            E("q0", "q1", "a", "x <= 0"),
-            E("q1", "q3", "b", "v >= 1", {"v": "0"}),
-            E("q3", "q0", None, "x >= 2"),
-            E("q3", "q1", "a", "x >= 3"),
-        ),
-        "initial_location": "q0",
-        "initial_state": {"x": 1.0, "v": 0.0},
-        "labels": ("a", "b"),
-        "parameters": {"g": 9.81},
-    }
-    fields.update(changes)
-    return HybridAutomaton(**fields)
+from .model_helpers import E, L, base
 
 
 def with_edge(index: int, edge: Edge) -> dict[str, Any]:
@@ -75,35 +35,6 @@ def raises(cls: type[Exception], message: str, **changes: Any) -> None:
         base(**changes)
     assert type(info.value) is cls, f"expected exactly {cls.__name__}, got {type(info.value).__name__}"
     assert str(info.value) == message
-
-
-def test_valid_model_and_lookups() -> None:
-    m = base()
-    assert m.location_names == ("q0", "q1", "q3")
-    assert m.location("q1").name == "q1"
-    assert m.namespace == ("g", "x", "v")
-    assert m.state_dict(m.state_vector(m.initial_state)) == {"x": 1.0, "v": 0.0}
-    assert [i for i, _ in m.outgoing("q3")] == [2, 3]
-
-
-def test_model_is_immutable() -> None:
-    m = base()
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        m.name = "other"  # type: ignore[misc]
-    with pytest.raises(TypeError):
-        m.parameters["g"] = 1.0  # type: ignore[index]
-    with pytest.raises(TypeError):
-        m.initial_state["x"] = 1.0  # type: ignore[index]
-
-
-def test_outgoing_is_in_priority_then_declaration_order() -> None:
-    edges = (
-        E("q0", "q1", None, "x <= 0", priority=5),
-        E("q0", "q3", None, "x <= 0", priority=1),
-        E("q0", "q1", None, "x <= 1", priority=1),
-        E("q0", "q3", None, "x <= 2", priority=-1),
-    )
-    assert [i for i, _ in base(edges=edges).outgoing("q0")] == [3, 1, 2, 0]
 
 
 def test_edge_targets_unknown_location() -> None:
@@ -136,13 +67,6 @@ def test_unknown_initial_location() -> None:
         "initial location 'q7' is unknown; known locations: q0, q1, q3",
         initial_location="q7",
     )
-
-
-def test_location_lookup_lists_known() -> None:
-    with pytest.raises(
-        UnknownLocationError, match=re.escape("unknown location 'q2'; known locations: q0, q1, q3")
-    ):
-        base().location("q2")
 
 
 @pytest.mark.parametrize(
@@ -397,20 +321,3 @@ def test_every_model_error_is_a_hybrid_automaton_error() -> None:
         UnknownVariableError,
     ):
         assert issubclass(cls, ModelError) and issubclass(cls, HybridAutomatonError)
-
-
-def test_with_changes_revalidates() -> None:
-    m = bouncing_ball()
-    m2 = m.with_changes(initial_state={"x": 2.0, "v": 0.0})
-    assert m2.initial_state["x"] == 2.0 and m.initial_state["x"] == 1.0
-    with pytest.raises(InvalidInitialStateError):
-        m.with_changes(initial_state={"x": 2.0})
-
-
-def test_callable_flow_skips_flow_checks_and_texts() -> None:
-    flow = CallableFlow(lambda t, y: np.zeros(2), description="zero flow")
-    q0 = Location("q0", flow)
-    m = base(locations=(q0, *base().locations[1:]))
-    assert m.location("q0").flow_text() == {"*": "zero flow"}
-    assert m.edges[1].reset_text() == {"v": "0"}
-    assert m.edges[0].guard_text() == "x <= 0"
