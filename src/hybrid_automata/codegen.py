@@ -226,6 +226,11 @@ class VectorFunction:
         return _toposort(items), list(reduced[k:])
 
     # -- evaluation ---------------------------------------------------------------------
+    @property
+    def argument_index(self) -> np.ndarray:
+        """The positions of :attr:`arguments` in the state vector (read-only)."""
+        return self._index
+
     def select(self, y: np.ndarray) -> list[float]:
         """The values of :attr:`arguments` in the state vector ``y``, as Python floats."""
         if self.uses_all_variables:

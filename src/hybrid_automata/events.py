@@ -56,10 +56,15 @@ class Robustness:
 
     def scalar(self, v: Sequence[float]) -> float:
         """``rho`` at one point from its slot values (the tree compiled to one expression)."""
+        return self.compiled(v)
+
+    @property
+    def compiled(self) -> Callable[[Sequence[float]], float]:
+        """:meth:`scalar` as a bare function of the slot values."""
         fn = self._compiled
         if fn is None:
             fn = self._compiled = _compile_scalar(self.node)
-        return fn(v)
+        return fn
 
     def grid(self, v: np.ndarray) -> np.ndarray:
         """``rho`` over a grid: ``v`` has shape (n_slots, n_points)."""

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -246,6 +246,27 @@ class LocationFunctions:
             out: FloatArray = matrix @ yy + (const if const is not None else self.evaluate(rest, t, yy))
             return out
         return self.evaluate(self.flow_function, t, y)
+
+    def flow_kernel(self) -> Callable[[float, FloatArray], FloatArray]:
+        """``dy/dt`` as one bare function of ``(t, y)`` (``y`` a float array), with the same
+        values as :meth:`flow`: the generated scalar code called directly when the flow needs
+        no externals and no matrix product (the solver calls it at every stage)."""
+        fn = self.flow_function
+        if self.affine is not None or fn.externals:
+            return self.flow
+        point = fn.point
+        if fn.uses_all_variables:
+
+            def kernel(t: float, y: FloatArray) -> FloatArray:
+                return np.array(point(t, y.tolist(), ()), dtype=float)
+
+        else:
+            index = fn.argument_index
+
+            def kernel(t: float, y: FloatArray) -> FloatArray:
+                return np.array(point(t, y[index].tolist(), ()), dtype=float)
+
+        return kernel
 
     def flow_grid(self, ts: FloatArray, Y: FloatArray) -> FloatArray:
         affine = self.affine

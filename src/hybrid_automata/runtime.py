@@ -22,6 +22,7 @@ complex or ``nan`` results where a condition needs a sign) raise
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Iterator, Mapping
 from typing import Any
@@ -178,6 +179,20 @@ class CompiledLocation:
         if self._flow_fn is not None:
             return np.asarray(self._flow_fn(t, y), dtype=float)
         return self.functions.flow(float(t), y)
+
+    @functools.cached_property
+    def flow_kernel(self) -> Callable[[float, FloatArray], FloatArray]:
+        """:meth:`flow` as one bare function of ``(t, y)`` (``y`` a float array; the
+        solver's calls): a plug-in's callable, or the compiled flow without wrappers."""
+        fn = self._flow_fn
+        if fn is not None:
+            plugin = fn
+
+            def kernel(t: float, y: FloatArray) -> FloatArray:
+                return np.asarray(plugin(t, y), dtype=float)
+
+            return kernel
+        return self.functions.flow_kernel()
 
     def flow_grid(self, ts: FloatArray, Y: FloatArray) -> FloatArray:
         """``dy/dt`` at every column: ``ts`` of shape ``(n,)``, ``Y`` of ``(n_vars, n)``;

@@ -29,8 +29,10 @@ def _condition_band(cond: Condition, view: PointView) -> float:
 
 
 def _scalar(rob: Robustness, slots: SlotValues) -> Scalar:
+    rho, at = rob.compiled, slots.at
+
     def g(t: float, y: FloatArray) -> float:
-        return rob.scalar(slots.at(t, y))
+        return rho(at(t, y))
 
     return g
 
@@ -60,11 +62,19 @@ def _guarded(rob: Robustness, slots: SlotValues, term: Scalar) -> Scalar:
     """``min(rho_guard, term)``; while the guard is false the minimum has the guard's sign,
     so the (possibly costly) target term is evaluated only where the guard holds."""
 
-    def g(t: float, y: FloatArray) -> float:
-        value = rob.constant if rob.constant is not None else rob.scalar(slots.at(t, y))
+    constant, rho, at = rob.constant, rob.compiled, slots.at
+    if constant is not None:
+
+        def g(t: float, y: FloatArray) -> float:
+            return constant if constant < 0 else min(constant, term(t, y))
+
+        return g
+
+    def g_(t: float, y: FloatArray) -> float:
+        value = rho(at(t, y))
         return value if value < 0 else min(value, term(t, y))
 
-    return g
+    return g_
 
 
 def _guarded_grid(rob: Robustness, slots: SlotValues, term: Scalar) -> Grid:

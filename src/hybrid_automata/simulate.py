@@ -126,7 +126,7 @@ class _Runner:
             self._progress_t = t
             self.progress(t)
         try:
-            dy = loc.flow(t, y)
+            dy = loc.flow_kernel(t, y)
         except RunStop:
             raise
         except HybridAutomatonError as exc:
