@@ -192,7 +192,7 @@ def _step_states(
     interps = getattr(dense, "interpolants", None)
     if not interps or len(interps) != ends.shape[1] - 1:
         return None
-    chosen = [interps[j] for j in which]
+    chosen = interps if len(which) == len(interps) else [interps[j] for j in which.tolist()]
     kind = type(interps[0]).__name__
     if not all(type(i).__name__ == kind for i in chosen):
         return None

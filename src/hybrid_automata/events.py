@@ -53,6 +53,7 @@ class Robustness:
     node: Node
     surfaces: list[int] = field(default_factory=list)
     _compiled: Callable[[Sequence[float]], float] | None = field(default=None, repr=False, compare=False)
+    _compiled_grid: Callable[[np.ndarray], np.ndarray] | None = field(default=None, repr=False, compare=False)
 
     def scalar(self, v: Sequence[float]) -> float:
         """``rho`` at one point from its slot values (the tree compiled to one expression)."""
@@ -70,6 +71,15 @@ class Robustness:
         """``rho`` over a grid: ``v`` has shape (n_slots, n_points)."""
         out = _eval_grid(self.node, v)
         return np.broadcast_to(np.asarray(out, dtype=float), v.shape[1:]).copy()
+
+    @property
+    def compiled_grid(self) -> Callable[[np.ndarray], np.ndarray]:
+        """:meth:`grid` as one numpy expression over the slot values ``v`` (n_slots,
+        n_points), for a tree that reads some slot (the result may share memory with ``v``)."""
+        fn = self._compiled_grid
+        if fn is None:
+            fn = self._compiled_grid = _compile_grid(self.node)
+        return fn
 
     @property
     def constant(self) -> float | None:
@@ -166,6 +176,43 @@ def _compile_scalar(node: Node) -> Callable[[Sequence[float]], float]:
 
 #: Compiled robustness expressions by source (trees repeat from segment to segment).
 _COMPILED: dict[str, Callable[[Sequence[float]], float]] = {}
+
+
+def _grid_source(node: Node) -> str:
+    tag = node[0]
+    if tag == "slot":
+        return f"v[{int(node[1])}]"
+    if tag in ("min", "max"):
+        kids = [_grid_source(k) for k in node[1]]
+        out = kids[0]
+        for k in kids[1:]:  # pairwise, in the order of _eval_grid
+            out = f"{tag}imum({out}, {k})"
+        return out
+    if tag == "band":
+        return f"({float(node[2])!r} - absolute(v[{int(node[1])}]))"
+    if tag == "absm":
+        return f"(absolute(v[{int(node[1])}]) - {float(node[2])!r})"
+    return repr(float(node[1]))
+
+
+def _compile_grid(node: Node) -> Callable[[np.ndarray], np.ndarray]:
+    """The tree as one numpy expression over the slot values ``v`` (the same operations in
+    the same order as :func:`_eval_grid`)."""
+    source = _grid_source(node)
+    fn = _COMPILED_GRID.get(source)
+    if fn is None:
+        namespace = {
+            "inf": math.inf, "nan": math.nan, "absolute": np.absolute,
+            "minimum": np.minimum, "maximum": np.maximum,
+        }
+        fn = eval(f"lambda v: {source}", namespace)
+        if len(_COMPILED_GRID) >= 4096:
+            _COMPILED_GRID.clear()
+        _COMPILED_GRID[source] = fn
+    return fn
+
+
+_COMPILED_GRID: dict[str, Callable[[np.ndarray], np.ndarray]] = {}
 
 
 def _eval_grid(node: Node, v: np.ndarray, signs: bool = False) -> Any:

@@ -38,8 +38,11 @@ def _scalar(rob: Robustness, slots: SlotValues) -> Scalar:
 
 
 def _grid(rob: Robustness, slots: SlotValues) -> Grid:
+    """``rho`` over the first ``n`` grid points, for a tree that reads some slot."""
+    rho, psi = rob.compiled_grid, slots.grid
+
     def g(ts: np.ndarray, ys: np.ndarray, n: int) -> np.ndarray:
-        return rob.grid(slots.grid(ts, ys))[:n]
+        return rho(psi(ts, ys))[:n]
 
     return g
 
@@ -80,11 +83,13 @@ def _guarded(rob: Robustness, slots: SlotValues, term: Scalar) -> Scalar:
 def _guarded_grid(rob: Robustness, slots: SlotValues, term: Scalar) -> Grid:
     """The grid version of :func:`_guarded`: the target term only where the guard holds."""
 
+    constant = rob.constant
+    rho = rob.compiled_grid if constant is None else None
+    psi = slots.grid
+
     def g(ts: np.ndarray, ys: np.ndarray, n: int) -> np.ndarray:
-        if rob.constant is not None:
-            values = np.full(n, float(rob.constant))
-        else:
-            values = rob.grid(slots.grid(ts, ys))[:n]
+        # a fresh array either way: the target term is put in below
+        values = np.full(n, constant) if rho is None else np.array(rho(psi(ts, ys))[:n], dtype=float)
         for j in np.flatnonzero(values >= 0):
             values[j] = min(values[j], term(float(ts[j]), np.ascontiguousarray(ys[:, j])))
         return values

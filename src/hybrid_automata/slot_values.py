@@ -61,6 +61,7 @@ class SlotValues:
         self._cap = _BAND_CAP * event_tol
         self._event_tol = event_tol
         self._resting_kinds = [a.kind in ("ge", "gt") for a in self.atoms]
+        self._resting_rows = np.flatnonzero(self._resting_kinds)
         self._near = [self._cap] * len(self.atoms)
         self._last_t: float | None = None
         self._last_y: bytes = b""
@@ -186,7 +187,8 @@ class SlotValues:
             except (HybridAutomatonError, ArithmeticError, ValueError, TypeError) as exc:
                 raise BoundaryError(f"location {self._loc.name!r}: {exc}") from None
             self._grid_key = (ts, ys)
-            self._grid_raw = np.asarray(full, dtype=float)[self._columns, :]
+            full = np.asarray(full, dtype=float)
+            self._grid_raw = full if self._same_order else full[self._columns, :]
             self._grid_psi = None
         return self._grid_raw
 
@@ -264,9 +266,13 @@ class SlotValues:
         raw = self.raw_grid(ts, ys)
         if self._grid_psi is not None:
             return self._grid_psi
-        psi = raw.copy()
-        kinds = np.array(self._resting_kinds)[:, None]
-        near = np.flatnonzero(np.any((np.abs(raw) <= np.array(self._near)[:, None]) & kinds, axis=0))
+        rows = self._resting_rows
+        if len(rows) == len(self.atoms):
+            close = np.abs(raw) <= np.array(self._near)[:, None]
+        else:
+            close = np.abs(raw[rows]) <= np.array(self._near)[rows, None]
+        near = np.flatnonzero(close.any(axis=0))
+        psi = raw.copy() if len(near) else raw  # (read only, like the raw values)
         for j in near:
             y = np.ascontiguousarray(ys[:, j])
             tj = float(ts[j])

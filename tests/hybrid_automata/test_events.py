@@ -33,3 +33,13 @@ def test_a_hand_computed_tree() -> None:
     assert rob.scalar([2.0, 0.25, 0.0]) == 0.25
     assert rob.scalar([2.0, 3.0, -4.0]) == 2.0
     assert rob.scalar([-1.0, 0.0, 0.0]) == -1.0
+
+
+@pytest.mark.parametrize("node", [n for n in TREES if n[0] != "const"])
+def test_the_compiled_grid_form_equals_the_tree_walk(node: tuple) -> None:  # type: ignore[type-arg]
+    """The numpy expression the scan evaluates: bit for bit the recursive grid form."""
+    rng = np.random.default_rng(2)
+    values = rng.normal(size=(3, 40)) * np.array([[1.0], [1e-9], [1e3]])
+    values[:, :3] = [[0.0, -0.0, 1e-10], [1e-9, -1e-9, 0.0], [2e-9, -2e-9, 1e-12]]
+    rob = Robustness(node)
+    assert np.array_equal(np.asarray(rob.compiled_grid(values)), rob.grid(values))
