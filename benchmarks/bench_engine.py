@@ -18,8 +18,15 @@ of each (the project's count is
 side). Both runs must give the same jump times to 1e-6, or the benchmark stops.
 
 Run: ``python benchmarks/bench_engine.py [--repeat 7] [--quick]``; ``--only ball --runs N``
-simulates one system N times and nothing else (for instruction counts under valgrind:
-subtract the count of ``--runs 1``, which includes the first run's compilation); ``--per-call`` instead
+simulates one system N times after two warm-up runs and ``gc.freeze()`` (``--hand``: runs its
+hand loop instead), for instruction counts under valgrind, which this shared machine's wall
+clock cannot give for small changes::
+
+    OPENBLAS_NUM_THREADS=1 PYTHONHASHSEED=0 valgrind --tool=callgrind \
+        python benchmarks/bench_engine.py --only ball --runs 5   # minus --runs 0, divided by 5
+
+(one BLAS thread: OpenBLAS's idle threads made counts vary by 4 % from run to run);
+``--per-call`` instead
 times one evaluation of a location's flow and of all its atoms against the loop's RHS;
 ``--split`` shows where a project run's time goes (solver loop, scan, segment events, rest).
 """
@@ -27,6 +34,7 @@ times one evaluation of a location's flow and of all its atoms against the loop'
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import platform
 import statistics
@@ -406,13 +414,22 @@ def main() -> None:
         "--only", metavar="SYSTEM", help="only simulate this system (a name prefix, e.g. ball) --runs times"
     )
     parser.add_argument("--runs", type=int, default=1, help="with --only: the number of simulations")
+    parser.add_argument("--hand", action="store_true", help="with --only: run the hand loop instead")
     args = parser.parse_args()
-    if args.only:  # e.g. under valgrind: PYTHONHASHSEED=0 valgrind --tool=callgrind python ... --only ball
-        chosen = [c for c in cases(True) if c.name.startswith(args.only) or args.only in c.name]
+    if args.only:  # instruction counts: see the module docstring
+        chosen = [c for c in cases(False) if c.name.startswith(args.only) or args.only in c.name]
         if not chosen:
             parser.error(f"no system named {args.only!r}")
+        case = chosen[0]
+        for _ in range(2):  # warm-up: compilation, caches
+            n_jumps = len(simulate(case.automaton, case.options).jumps)
+        gc.collect()
+        gc.freeze()  # the counted runs do not traverse the compiled code's objects
         for _ in range(args.runs):
-            simulate(chosen[0].automaton, chosen[0].options)
+            if args.hand:
+                case.hand(n_jumps)
+            else:
+                simulate(case.automaton, case.options)
         return
     repeat = 3 if args.quick else max(1, args.repeat)
     print(
