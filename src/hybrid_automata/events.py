@@ -64,7 +64,7 @@ class Robustness:
         """:meth:`scalar` as a bare function of the slot values."""
         fn = self._compiled
         if fn is None:
-            fn = self._compiled = _compile_scalar(self.node)
+            fn = self._compiled = _compile(self.node, grid=False)
         return fn
 
     def grid(self, v: np.ndarray) -> np.ndarray:
@@ -78,7 +78,7 @@ class Robustness:
         n_points), for a tree that reads some slot (the result may share memory with ``v``)."""
         fn = self._compiled_grid
         if fn is None:
-            fn = self._compiled_grid = _compile_grid(self.node)
+            fn = self._compiled_grid = _compile(self.node, grid=True)
         return fn
 
     @property
@@ -146,73 +146,51 @@ def build_robustness(cond: Condition, slots: SlotValues, view: PointView) -> Rob
     return Robustness(node, sorted(set(surfaces)))
 
 
-def _source(node: Node) -> str:
+def _source(node: Node, grid: bool = False) -> str:
+    """The tree as one expression over the slot values ``v``: Python's ``min``/``max``/``abs``
+    over floats, or with ``grid`` numpy's ``minimum``/``maximum`` (pairwise, in the order of
+    :func:`_eval_grid`) and ``absolute`` over arrays."""
     tag = node[0]
     if tag == "slot":
         return f"v[{int(node[1])}]"
     if tag in ("min", "max"):
-        kids = [_source(k) for k in node[1]]
-        return kids[0] if len(kids) == 1 else f"{tag}({', '.join(kids)})"
-    if tag == "band":
-        return f"({float(node[2])!r} - abs(v[{int(node[1])}]))"
-    if tag == "absm":
-        return f"(abs(v[{int(node[1])}]) - {float(node[2])!r})"
-    return repr(float(node[1]))
-
-
-def _compile_scalar(node: Node) -> Callable[[Sequence[float]], float]:
-    """The tree as one Python expression over the slot values ``v`` (built from slot
-    indices and float literals only; the same value as :func:`_eval_grid` per column)."""
-    source = _source(node)
-    fn = _COMPILED.get(source)
-    if fn is None:
-        namespace = {"inf": math.inf, "nan": math.nan, "abs": abs, "min": min, "max": max}
-        fn = eval(f"lambda v: {source}", namespace)
-        if len(_COMPILED) >= 4096:
-            _COMPILED.clear()
-        _COMPILED[source] = fn
-    return fn
-
-
-#: Compiled robustness expressions by source (trees repeat from segment to segment).
-_COMPILED: dict[str, Callable[[Sequence[float]], float]] = {}
-
-
-def _grid_source(node: Node) -> str:
-    tag = node[0]
-    if tag == "slot":
-        return f"v[{int(node[1])}]"
-    if tag in ("min", "max"):
-        kids = [_grid_source(k) for k in node[1]]
+        kids = [_source(k, grid) for k in node[1]]
+        if len(kids) == 1:
+            return kids[0]
+        if not grid:
+            return f"{tag}({', '.join(kids)})"
         out = kids[0]
-        for k in kids[1:]:  # pairwise, in the order of _eval_grid
+        for k in kids[1:]:
             out = f"{tag}imum({out}, {k})"
         return out
+    absolute = "absolute" if grid else "abs"
     if tag == "band":
-        return f"({float(node[2])!r} - absolute(v[{int(node[1])}]))"
+        return f"({float(node[2])!r} - {absolute}(v[{int(node[1])}]))"
     if tag == "absm":
-        return f"(absolute(v[{int(node[1])}]) - {float(node[2])!r})"
+        return f"({absolute}(v[{int(node[1])}]) - {float(node[2])!r})"
     return repr(float(node[1]))
 
 
-def _compile_grid(node: Node) -> Callable[[np.ndarray], np.ndarray]:
-    """The tree as one numpy expression over the slot values ``v`` (the same operations in
-    the same order as :func:`_eval_grid`)."""
-    source = _grid_source(node)
-    fn = _COMPILED_GRID.get(source)
+_NAMESPACE: dict[str, Any] = {
+    "inf": math.inf, "nan": math.nan, "abs": abs, "min": min, "max": max,
+    "absolute": np.absolute, "minimum": np.minimum, "maximum": np.maximum,
+}
+
+#: Compiled robustness expressions by (grid form, source): trees repeat from segment to segment.
+_COMPILED: dict[tuple[bool, str], Callable[[Any], Any]] = {}
+
+
+def _compile(node: Node, grid: bool) -> Callable[[Any], Any]:
+    """The tree as one compiled expression (built from slot indices and float literals only;
+    the scalar form gives the grid form's value column by column)."""
+    key = (grid, _source(node, grid))
+    fn = _COMPILED.get(key)
     if fn is None:
-        namespace = {
-            "inf": math.inf, "nan": math.nan, "absolute": np.absolute,
-            "minimum": np.minimum, "maximum": np.maximum,
-        }
-        fn = eval(f"lambda v: {source}", namespace)
-        if len(_COMPILED_GRID) >= 4096:
-            _COMPILED_GRID.clear()
-        _COMPILED_GRID[source] = fn
+        fn = eval(f"lambda v: {key[1]}", dict(_NAMESPACE))
+        if len(_COMPILED) >= 4096:
+            _COMPILED.clear()
+        _COMPILED[key] = fn
     return fn
-
-
-_COMPILED_GRID: dict[str, Callable[[np.ndarray], np.ndarray]] = {}
 
 
 def _eval_grid(node: Node, v: np.ndarray, signs: bool = False) -> Any:
