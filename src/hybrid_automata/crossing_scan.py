@@ -231,18 +231,20 @@ def _rk_states(
     ``times`` (their ``k + 1`` samples, from ``a`` to ``b``): ``y_old + h Q [x, x^2, ...]``.
     The samples sit at the same fractions of every full step, so the powers are one constant
     matrix; a step cut short (at the root that ends the segment) spans part of its
-    interpolant and gets its own."""
+    interpolant and gets its own powers (``x, x^2, ...`` by repeated products, as the
+    interpolant), all steps in one batched product."""
     h, Q, y_old = parts
-    states = np.matmul(Q, _powers(k, Q.shape[2]))
+    order = Q.shape[2]
+    full = b - a == h
+    if full.all():
+        powers = _powers(k, order)  # (order, k + 1)
+    else:
+        x = (times - a[:, None]) / h[:, None]
+        x[full] = _fractions(k)
+        powers = np.cumprod(np.repeat(x[:, None, :], order, axis=1), axis=1)  # (m, order, k + 1)
+    states = np.matmul(Q, powers)
     states *= h[:, None, None]
     states += y_old[:, :, None]
-    for j in np.flatnonzero(b - a != h):
-        x = (times[j] - a[j]) / h[j]
-        own = np.empty((Q.shape[2], len(x)))  # x, x^2, ... by repeated products, as the interpolant
-        own[0] = x
-        for r in range(1, len(own)):
-            np.multiply(own[r - 1], x, out=own[r])
-        states[j] = y_old[j][:, None] + h[j] * (Q[j] @ own)
     return states
 
 
