@@ -17,7 +17,6 @@ from hybrid_automata.errors import HybridAutomatonError, InvalidOptionError
 from hybrid_automata.model import HybridAutomaton, edge_from_text, location_from_text
 from hybrid_automata.render import (
     GraphvizError,
-    draw_matplotlib,
     format_for_path,
     render,
     run_dot,
@@ -192,11 +191,6 @@ def test_without_dot_and_without_fallback_it_is_an_error(monkeypatch: pytest.Mon
     monkeypatch.setattr(shutil, "which", lambda name, *a, **k: None)
     with pytest.raises(GraphvizError, match="not installed"):
         render(bouncing_ball(), "png", fallback=False)
-
-
-def test_draw_matplotlib_rejects_dot() -> None:
-    with pytest.raises(InvalidOptionError, match="png, svg or pdf"):
-        draw_matplotlib(bouncing_ball(), "dot")
 
 
 # -- lazy imports ---------------------------------------------------------------------------

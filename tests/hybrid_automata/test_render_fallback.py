@@ -10,9 +10,11 @@ from typing import Any
 import pytest
 from matplotlib.figure import Figure
 
+from hybrid_automata.errors import InvalidOptionError
 from hybrid_automata.expressions import condition_text
 from hybrid_automata.render import draw_matplotlib
 from hybrid_automata.spec import load_spec
+from tests.hybrid_automata.examples import bouncing_ball
 
 SPECS = Path(__file__).resolve().parents[2] / "specs"
 
@@ -58,3 +60,8 @@ def test_labels_detail_has_no_legend(monkeypatch: pytest.MonkeyPatch) -> None:
     texts = [t.get_text() for t in fig.axes[0].texts]
     assert "switch_to_1" in texts and "switch_to_2" in texts
     assert not any(t.startswith("(1) ") for t in texts)
+
+
+def test_draw_matplotlib_rejects_dot() -> None:
+    with pytest.raises(InvalidOptionError, match="png, svg or pdf"):
+        draw_matplotlib(bouncing_ball(), "dot")
