@@ -176,17 +176,14 @@ class CompiledLocation:
     # -- activities -----------------------------------------------------------------------
     def flow(self, t: float, y: FloatArray) -> FloatArray:
         """``dy/dt`` at ``(t, y)``: one compiled call for the whole vector."""
-        if self._flow_fn is not None:
-            return np.asarray(self._flow_fn(t, y), dtype=float)
-        return self.functions.flow(float(t), y)
+        return self.flow_kernel(float(t), np.asarray(y, dtype=float))
 
     @functools.cached_property
     def flow_kernel(self) -> Callable[[float, FloatArray], FloatArray]:
         """:meth:`flow` as one bare function of ``(t, y)`` (``y`` a float array; the
         solver's calls): a plug-in's callable, or the compiled flow without wrappers."""
-        fn = self._flow_fn
-        if fn is not None:
-            plugin = fn
+        plugin = self._flow_fn
+        if plugin is not None:
 
             def kernel(t: float, y: FloatArray) -> FloatArray:
                 return np.asarray(plugin(t, y), dtype=float)

@@ -68,16 +68,16 @@ def _guarded(rob: Robustness, slots: SlotValues, term: Scalar) -> Scalar:
     constant, rho, at = rob.constant, rob.compiled, slots.at
     if constant is not None:
 
-        def g(t: float, y: FloatArray) -> float:
+        def constant_guard(t: float, y: FloatArray) -> float:
             return constant if constant < 0 else min(constant, term(t, y))
 
-        return g
+        return constant_guard
 
-    def g_(t: float, y: FloatArray) -> float:
+    def guard(t: float, y: FloatArray) -> float:
         value = rho(at(t, y))
         return value if value < 0 else min(value, term(t, y))
 
-    return g_
+    return guard
 
 
 def _guarded_grid(rob: Robustness, slots: SlotValues, term: Scalar) -> Grid:

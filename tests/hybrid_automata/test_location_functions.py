@@ -60,7 +60,7 @@ def _automaton(variables: tuple[str, ...], flow: dict[str, str], **kwargs: objec
 def test_the_flow_kernel_gives_the_flow_values_as_float_arrays(
     variables: tuple[str, ...], flow: dict[str, str]
 ) -> None:
-    """The solver's bare flow function: the same values as ``CompiledLocation.flow``, a float
+    """The solver's bare flow function: the same values as ``LocationFunctions.flow``, a float
     array of the state's shape, whichever form the location compiled to."""
     from hybrid_automata.runtime import CompiledAutomaton
 
@@ -71,7 +71,7 @@ def test_the_flow_kernel_gives_the_flow_values_as_float_arrays(
         t, y = float(rng.uniform(-3, 3)), rng.normal(size=len(variables)) * 4
         dy = kernel(t, y)
         assert dy.dtype == np.float64 and dy.shape == y.shape
-        assert np.array_equal(dy, loc.flow(t, y))
+        assert np.array_equal(dy, loc.functions.flow(t, y))  # the wrapped path: evaluate, select, point
 
 
 def test_a_plugin_flow_kernel_is_its_callable_as_floats() -> None:
