@@ -1,10 +1,13 @@
 """Flows, signals and resets of the singularity-avoidance automaton (see :mod:`.avoidance`).
 
-The hot path -- the flow ``Ψs = −Ns⁻¹ Np Ψp`` and the γ signals of the guards -- runs on
-Python floats (:mod:`.fast_kinematics`): per posture one forward-kinematics pass gives the
-pose and every screw, each state's det Ns is computed once (closed form) and shared by the
-flow, the guards, the invariants and the property checks, and the joint rates of a state at
-one point ``(t, y)`` are computed once however many signals ask for them.
+The hot path runs on Python floats. The flow ``Ψs = −Ns⁻¹ Np Ψp`` of each state is one
+generated straight-line function (:mod:`.rate_code`: forward kinematics, quintics, task and
+Cramer's rule unrolled for the chain and the state; the same floats as the loop-based
+:meth:`AvoidanceDynamics.reference_joint_rates`), and the joint rates of a state at one point
+``(t, y)`` are computed once however many signals ask for them. For the γ signals of the
+guards (:mod:`.fast_kinematics`), one forward-kinematics pass per posture gives the pose and
+every screw, and each state's det Ns is computed once (closed form) and shared by the guards,
+the invariants and the property checks.
 
 Frames and units: world frame, metres, radians, seconds; twists ``[ω, v_ox, v_oy]`` about the
 world origin (see :mod:`.twists`).
@@ -13,7 +16,7 @@ world origin (see :mod:`.twists`).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,7 +27,9 @@ from hybrid_automata.model import Signal
 from .chain import PlanarChain
 from .config import AvoidanceSpec
 from .davies import DEFAULT_RTOL, SingularSecondaryError
-from .fast_kinematics import Column, FastChain, Pose, det3, solve3, virtual_columns
+from .fast_kinematics import det3, solve3
+from .rate_code import RateFunction, joint_rate_function
+from .robot_kinematics import RobotKinematics
 from .signal_grids import SignalGrids
 from .states import KinematicState
 from .task import EndEffectorTask
@@ -61,73 +66,6 @@ def quintic_rate(t: float, t0: float, p0: float, v0: float, a0: float, pf: float
     c4 = (-30.0 * d + (16.0 * v0 + 3.0 * a0 * T) * T) / (2.0 * T**4)
     c5 = (12.0 * d - (6.0 * v0 + a0 * T) * T) / (2.0 * T**5)
     return v0 + tau * (a0 + tau * (3.0 * c3 + tau * (4.0 * c4 + tau * 5.0 * c5)))
-
-
-class RobotKinematics:
-    """Kinematics of one chain memoised at the last posture asked for.
-
-    One forward-kinematics pass per new posture gives the end-effector pose and every
-    column of the network matrix (floats, :class:`~.fast_kinematics.FastChain`); each
-    secondary set's det Ns is computed at most once per posture. The memo key is the
-    posture's bytes, so a posture that changes in place is recomputed.
-    """
-
-    def __init__(self, chain: PlanarChain) -> None:
-        self.chain = chain
-        self.n = chain.n
-        self.fast = FastChain(chain)
-        self._key: bytes = b""
-        self._pose: Pose = (0.0, 0.0, 0.0)
-        self._columns: list[Column] = []
-        self._dets: dict[tuple[int, ...], float] = {}
-
-    def _update(self, q: FloatArray) -> None:
-        key = q.tobytes()
-        if key != self._key:
-            self._compute(key, q.tolist())
-
-    def _compute(self, key: bytes, q: list[float]) -> None:
-        pose, cols = self.fast.columns(q)
-        cols.extend(virtual_columns(pose))
-        self._pose, self._columns, self._dets, self._key = pose, cols, {}, key
-
-    def at(self, key: bytes, q: list[float]) -> tuple[Pose, list[Column]]:
-        """Pose and network columns at the posture ``q`` whose bytes are ``key`` (the hot
-        path's entry: the caller already holds both)."""
-        if key != self._key:
-            self._compute(key, q)
-        return self._pose, self._columns
-
-    def columns(self, q: FloatArray) -> list[Column]:
-        """The n + 3 columns ``$_1 … $_n −$φe −$ye −$xe`` of the network matrix at ``q``
-        (do not modify the list)."""
-        self._update(q)
-        return self._columns
-
-    def pose_floats(self, q: FloatArray) -> Pose:
-        """End-effector pose ``(x_e, y_e, φ_e)`` at ``q`` (m, m, rad) as floats."""
-        self._update(q)
-        return self._pose
-
-    def network(self, q: FloatArray) -> FloatArray:
-        """(3, n+3) network matrix ``[$_1 … $_n −$φe −$ye −$xe]`` at ``q`` (as
-        :func:`~singularity_avoidance.davies.network_matrix`, reference point at the origin)."""
-        return np.array(self.columns(q), dtype=float).T
-
-    def pose(self, q: FloatArray) -> FloatArray:
-        """End-effector pose ``[x_e, y_e, φ_e]`` at ``q`` (m, m, rad)."""
-        return np.array(self.pose_floats(q), dtype=float)
-
-    def det(self, secondary_idx: Sequence[int], q: FloatArray) -> float:
-        """det Ns at ``q``, columns ``secondary_idx`` in that order (3 of them)."""
-        self._update(q)
-        key = tuple(secondary_idx)
-        found = self._dets.get(key)
-        if found is None:
-            cols = self._columns
-            found = det3(cols[key[0]], cols[key[1]], cols[key[2]])
-            self._dets[key] = found
-        return found
 
 
 @dataclass(frozen=True)
@@ -180,8 +118,11 @@ class AvoidanceDynamics:
         }
         self.den: dict[str, float] = {s: abs(st.det_vicinity) for s, st in cs.states.items()}
         self.rtol = DEFAULT_RTOL
+        self._rate_functions: dict[str, RateFunction] = {}
         self._rates_key: tuple[str, float, bytes] | None = None
-        self._rates: FloatArray = np.zeros(self.n)
+        self._rate_list: list[float] = []
+        self._rates: FloatArray | None = None
+        self._tails: dict[int, list[float]] = {}
 
     # -- plan variables --------------------------------------------------------------------
     def plan_slice(self, j: int) -> slice:
@@ -199,9 +140,35 @@ class AvoidanceDynamics:
         Memoised for the last ``(state, t, y)``: the flow, the rate signals and the resets
         at one point share one solve. The returned array is read-only.
         """
+        rates = self.rate_list(state, t, y)
+        out = self._rates
+        if out is None:
+            out = self._rates = np.array(rates)
+            out.flags.writeable = False
+        return out
+
+    def rate_list(self, state: str, t: float, y: FloatArray) -> list[float]:
+        """:meth:`joint_rates` as a list of floats (do not modify it), by the state's
+        generated function; :class:`SingularSecondaryError` where Ns is singular."""
         key = (state, t, y.tobytes())
         if key == self._rates_key:
-            return self._rates
+            return self._rate_list
+        fn = self._rate_functions.get(state)
+        if fn is None:
+            task = self.cs.task
+            fn = joint_rate_function(self.kin.fast, self.pri_idx[state], self.sec_idx[state],
+                                     task.hot_moves, task.xi0, self.K, self.rtol)
+            self._rate_functions[state] = fn
+        rates = fn(t, y.tolist())
+        if rates is None:  # singular: the reference path raises the error with its details
+            rates = self.reference_joint_rates(state, t, y).tolist()
+        self._rates_key, self._rate_list, self._rates = key, rates, None
+        return rates
+
+    def reference_joint_rates(self, state: str, t: float, y: FloatArray) -> FloatArray:
+        """:meth:`joint_rates` by loops over the chain (:class:`~.fast_kinematics.FastChain`,
+        :func:`quintic_rate`, :meth:`~.task.EndEffectorTask.pose_and_rate`, :func:`solve3`):
+        the oracle of the generated functions, not memoised."""
         n = self.n
         yl = y.tolist()
         (x_e, y_e, phi_e), cols = self.kin.at(y[:n].tobytes(), yl[:n])
@@ -235,18 +202,18 @@ class AvoidanceDynamics:
                 f"|det Ns| = {abs(det):.3g} <= {self.rtol:g} x the product of its column norms",
             )
         rates[s0], rates[s1], rates[s2] = solved
-        out = np.array(rates)
-        out.flags.writeable = False
-        self._rates_key, self._rates = key, out
-        return out
+        return np.array(rates)
 
     def flow(self, state: str) -> Callable[[float, FloatArray], FloatArray]:
-        n = self.n
+        """``dy/dt`` in ``state``: the joint rates, zero for the plan variables."""
+        n, tails, rate_list = self.n, self._tails, self.rate_list
 
         def f(t: float, y: FloatArray) -> FloatArray:
-            dy = np.zeros_like(y)
-            dy[:n] = self.joint_rates(state, t, y)
-            return dy
+            size = len(y)
+            tail = tails.get(size)
+            if tail is None:
+                tail = tails[size] = [0.0] * (size - n)
+            return np.array(rate_list(state, t, y) + tail)
 
         return f
 

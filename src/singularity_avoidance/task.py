@@ -144,14 +144,14 @@ class EndEffectorTask:
         same floats)."""
         p = list(self.xi0)
         v = [0.0, 0.0, 0.0]
-        for k, start, span, d, quintic in self._hot_moves:
+        for k, start, span, d, quintic in self.hot_moves:
             f, df = profile_rate(quintic, (t - start) / span)
             p[k] += d * f
             v[k] += d * df / span
         return p, v
 
     @functools.cached_property
-    def _hot_moves(self) -> tuple[tuple[int, float, float, float, bool], ...]:
+    def hot_moves(self) -> tuple[tuple[int, float, float, float, bool], ...]:
         """Per move: coordinate, start, span, displacement and whether the profile is quintic."""
         return tuple(
             (m.coordinate, m.start, m.end - m.start, m.displacement, m.profile == "quintic")
