@@ -122,7 +122,6 @@ class AvoidanceDynamics:
         self._rates_key: tuple[str, float, bytes] | None = None
         self._rate_list: list[float] = []
         self._rates: FloatArray | None = None
-        self._tails: dict[int, list[float]] = {}
 
     # -- plan variables --------------------------------------------------------------------
     def plan_slice(self, j: int) -> slice:
@@ -206,14 +205,12 @@ class AvoidanceDynamics:
 
     def flow(self, state: str) -> Callable[[float, FloatArray], FloatArray]:
         """``dy/dt`` in ``state``: the joint rates, zero for the plan variables."""
-        n, tails, rate_list = self.n, self._tails, self.rate_list
+        n, rate_list, zeros = self.n, self.rate_list, np.zeros
 
         def f(t: float, y: FloatArray) -> FloatArray:
-            size = len(y)
-            tail = tails.get(size)
-            if tail is None:
-                tail = tails[size] = [0.0] * (size - n)
-            return np.array(rate_list(state, t, y) + tail)
+            dy = zeros(len(y))
+            dy[:n] = rate_list(state, t, y)
+            return dy
 
         return f
 
