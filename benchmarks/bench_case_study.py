@@ -18,12 +18,18 @@ Three sections, all in one process:
 * ``euler``: the event-driven run against the paper's fixed-step Euler (2 ms) and a loose
   RK45, accuracy against the reference.
 
-Run: ``python benchmarks/bench_case_study.py [--section plain|max-step|profile|euler] [--repeat 7]``
+Run: ``python benchmarks/bench_case_study.py [--section plain|max-step|profile|euler] [--repeat 7]``;
+``--runs N [--plain]`` simulates the three-state spec N times (``--plain``: the plain
+implementation) after two warm-up runs of each and ``gc.freeze()``, for instruction counts::
+
+    OPENBLAS_NUM_THREADS=1 PYTHONHASHSEED=0 valgrind --tool=callgrind \
+        python benchmarks/bench_case_study.py --runs 3   # minus --runs 0, divided by 3
 """
 
 from __future__ import annotations
 
 import argparse
+import gc
 import math
 import os
 import platform
@@ -176,13 +182,33 @@ def section_euler(repeat: int) -> None:
                   f"{float(np.max(a.orientation_error)):.2e} |")
 
 
+def counted_runs(runs: int, plain_loop: bool) -> None:
+    spec = load_spec(case_study_spec("fig3_three_states.yaml"))
+    m, opt = spec.automaton, spec.options
+    max_step = opt.max_step if opt.max_step is not None else (opt.t_end - opt.t0) / 100
+    for _ in range(2):
+        simulate(m, opt)
+        plain.simulate(max_step)
+    gc.freeze()
+    for _ in range(runs):
+        if plain_loop:
+            plain.simulate(max_step)
+        else:
+            simulate(m, opt)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--section", choices=["plain", "max-step", "profile", "euler"], action="append")
     parser.add_argument("--repeat", type=int, default=7)
+    parser.add_argument("--runs", type=int, help="only simulate N times (for instruction counts)")
+    parser.add_argument("--plain", action="store_true", help="with --runs: the plain implementation")
     args = parser.parse_args()
+    if args.runs is not None:
+        counted_runs(args.runs, args.plain)
+        return
     sections = args.section or ["plain", "max-step", "profile", "euler"]
     print(f"machine: {platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}, "
           f"{platform.platform()}")
