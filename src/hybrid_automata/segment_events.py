@@ -125,7 +125,7 @@ def target_term(phase: DiscretePhase, idx: int, t: float, y: FloatArray) -> tupl
         key = (tt, yy.tobytes())
         value = recent.get(key)
         if value is None:
-            value = trob.scalar(tslots.at(tt, phase.reset(idx, tt, yy)))
+            value = trob.scalar(tslots.off_solution(tt, phase.reset(idx, tt, yy)))
             if len(recent) >= 8:
                 del recent[next(iter(recent))]
             recent[key] = value
