@@ -87,6 +87,17 @@ class FastChain:
         ee = chain.end_effector_offset
         self.end_effector_offset = (float(ee[0]), float(ee[1]))
 
+    @property
+    def geometry(self) -> tuple[object, ...]:
+        """Everything the kinematics depend on; two chains with the same geometry are equal."""
+        return (self.revolute, self.offsets, self.axes, self.end_effector_offset)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, FastChain) and other.geometry == self.geometry
+
+    def __hash__(self) -> int:
+        return hash(self.geometry)
+
     def columns(self, q: Sequence[float]) -> tuple[Pose, list[Column]]:
         """End-effector pose and the (n) joint screws at posture ``q`` (joint order)."""
         x = y = theta = 0.0

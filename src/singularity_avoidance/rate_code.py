@@ -236,6 +236,11 @@ def joint_rate_source(
     return "def rates(t, yl):\n" + "\n".join(w.lines) + "\n"
 
 
+#: :func:`joint_rate_source` remembered by the chain's geometry (chains compare by it): the
+#: examples of a campaign share their sources.
+_source = lru_cache(maxsize=256)(joint_rate_source)
+
+
 @lru_cache(maxsize=256)
 def _compiled(source: str) -> Any:
     return compile(source, "<joint rates>", "exec")
@@ -256,7 +261,7 @@ def joint_rate_function(
     tolerance. The compiled code is shared by every chain with the same geometry."""
     if len(secondary) != 3:
         raise ValueError(f"a kinematic state has 3 secondary joints, got {len(secondary)}")
-    source = joint_rate_source(chain, tuple(primary), tuple(secondary), tuple((m[0], m[4]) for m in moves))
+    source = _source(chain, tuple(primary), tuple(secondary), tuple((m[0], m[4]) for m in moves))
     namespace: dict[str, Any] = {"_cos": math.cos, "_sin": math.sin, "_sqrt": math.sqrt,
                                  "K": float(gain), "RTOL": float(rtol)}
     for k in range(3):

@@ -103,6 +103,9 @@ def test_the_code_depends_on_the_geometry_not_on_the_task_numbers() -> None:
     longer = copy.deepcopy(PAPER_2P4R)
     longer["joints"][-1]["offset"] = 2.6
     assert joint_rate_source(FastChain(PlanarChain.from_dict(longer)), [0, 1, 2], [3, 4, 5], moves) != source
+    # chains compare by geometry: the remembered sources are keyed by it
+    assert FastChain(paper_2p4r()) == chain and hash(FastChain(paper_2p4r())) == hash(chain)
+    assert FastChain(PlanarChain.from_dict(longer)) != chain
     y = np.concatenate([paper_2p4r().initial_posture, np.tile([0.0, 0.0, 0.0, 0.0, 0.0, 1.0], 6)]).tolist()
     hot = [(0, 0.0, 10.0, 2.0, True)]
     slow = joint_rate_function(chain, [0, 1, 2], [3, 4, 5], hot, (1.0, 1.0, 0.5), 1.0, 1e-12)(5.0, y)
