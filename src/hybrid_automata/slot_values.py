@@ -73,45 +73,21 @@ class SlotValues:
         self._grid_key: tuple[np.ndarray | None, np.ndarray | None] = (None, None)
         self._grid_raw = np.empty((0, 0))
         self._grid_psi: np.ndarray | None = None
-        self._following = False
-        self._trajectory: Any = None
+        #: The points asked for lie on the computed solution (set by the runner for the
+        #: flowing location): slopes along it. ``at`` must then be given solution points only
+        #: (values are remembered by point); other points go through :meth:`off_solution`.
+        self.following = False
+        #: A finished segment's dense output the points lie on (for the scan), or ``None``.
+        self.trajectory: Any = None
         self._signs_key: StepSpans | None = None
         self._signs: tuple[np.ndarray, np.ndarray] | None = None
         self._rows: Any = False  # _affine_rows, computed on first use
 
-    @property
-    def following(self) -> bool:
-        """Whether the points asked for lie on the computed solution (slopes along it)."""
-        return self._following
-
-    @following.setter
-    def following(self, value: bool) -> None:
-        if value != self._following:
-            self._forget_points()
-        self._following = value
-
-    @property
-    def trajectory(self) -> Any:
-        """A finished segment's dense output that the points lie on (for the scan), or ``None``."""
-        return self._trajectory
-
-    @trajectory.setter
-    def trajectory(self, value: Any) -> None:
-        if value is not self._trajectory:
-            self._forget_points()
-        self._trajectory = value
-
-    def _forget_points(self) -> None:
-        """Drop the values remembered at points: they were taken along another tangent."""
-        self._last_t = None
-        self._recent.clear()
-        self._grid_psi = None
-
     def _tangent(self, t: float) -> np.ndarray | None:
-        if not self._following:
+        if not self.following:
             return None
-        if self._trajectory is not None:
-            return solution_tangent(self._trajectory, t)
+        if self.trajectory is not None:
+            return solution_tangent(self.trajectory, t)
         return current_tangent(t)
 
     def slot(self, atom: Atom) -> int:
@@ -206,13 +182,13 @@ class SlotValues:
         for a self-loop's target invariant): slopes along the location's flow there, never
         along the solution's tangent at ``t``. Not remembered (the memo holds solution
         points)."""
-        if not self._following:
+        if not self.following:
             return self.at(t, y)
-        self._following = False  # (not the setter: the solution points stay remembered)
+        self.following = False
         try:
             return self._rest(t, y, self._values(t, y))
         finally:
-            self._following = True
+            self.following = True
 
     def raw(self, t: float, y: np.ndarray) -> list[float]:
         self._compute(t, y)

@@ -40,12 +40,41 @@ def test_a_reset_state_rests_by_its_own_flow_not_by_the_solution_tangent() -> No
         along = slots.at(0.5, reset_state)[slot]  # type: ignore[attr-defined]
     finally:
         slots.following, slots.trajectory = False, None  # type: ignore[attr-defined]
+    fresh, _ = _slots_of_a_self_loop()
+    assert fresh.at(0.5, reset_state)[slot] == off  # type: ignore[attr-defined]  # not following: the flow
+    slots.following, slots.trajectory = True, _moving_solution()  # type: ignore[attr-defined]
+    try:
+        assert slots.off_solution(0.5, reset_state)[slot] == off  # type: ignore[attr-defined]
+    finally:
+        slots.following, slots.trajectory = False, None  # type: ignore[attr-defined]
     assert off > 0.0
-    assert along == 0.0
-    assert slots.at(0.5, reset_state)[slot] == off  # type: ignore[attr-defined]  # not following: the flow
+    assert along == 0.0  # why a point off the solution must not be asked through ``at``
 
 
 def test_off_solution_is_at_when_not_following() -> None:
     slots, _ = _slots_of_a_self_loop()
     y = np.array([0.3, 1.0])
     assert slots.off_solution(0.2, y) == slots.at(0.2, y)  # type: ignore[attr-defined]
+
+
+def test_a_self_loops_target_term_reads_the_flow_at_the_reset_state() -> None:
+    """The edge event's target-invariant term of a self-loop, evaluated while the location
+    flows (slopes along the solution): at the reset state ``x = 0, v = 0`` the invariant
+    ``x >= 0`` rests and holds, so the term is its band (> 0), not 0 as the solution's
+    tangent would make it."""
+    from hybrid_automata.segment_events import target_term
+
+    loc = L("a", {"x": "v", "v": 0}, "x >= 0")
+    edge = E("a", "a", guard="v >= 1", reset={"v": 0})
+    m = HybridAutomaton("loop", ("x", "v"), (loc,), (edge,), "a", {"x": 0.0, "v": 1.0})
+    runner = _Runner(m, SimulationOptions(t_end=1.0), None)
+    on_solution = np.array([0.0, 1.0])
+    found = target_term(runner.discrete, 0, 0.5, on_solution)
+    assert found is not None
+    term, _ = found
+    own = runner.discrete.slots(runner.ca.locations["a"])
+    own.following, own.trajectory = True, _moving_solution()
+    try:
+        assert term(0.5, on_solution) > 0.0
+    finally:
+        own.following, own.trajectory = False, None
