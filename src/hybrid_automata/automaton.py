@@ -98,6 +98,9 @@ class HybridAutomaton:
         return np.array([float(state[v]) for v in self.variables], dtype=float)
 
     def state_dict(self, y: Iterable[float]) -> dict[str, float]:
+        """The vector ``y`` as ``{name: value}`` (Python floats)."""
+        if isinstance(y, np.ndarray) and y.dtype == np.float64 and y.shape == (len(self.variables),):
+            return dict(zip(self.variables, y.tolist(), strict=True))  # (floats already)
         return {v: float(x) for v, x in zip(self.variables, y, strict=True)}
 
     @property

@@ -251,8 +251,10 @@ class LocationFunctions:
         """``dy/dt`` as one bare function of ``(t, y)`` (``y`` a float array), with the same
         values as :meth:`flow`: the generated scalar code called directly when the flow needs
         no externals and no matrix product (the solver calls it at every stage)."""
+        if self.affine is not None:  # (its matrix product: the flow function is not built)
+            return self.flow
         fn = self.flow_function
-        if self.affine is not None or fn.externals:
+        if fn.externals:
             return self.flow
         point = fn.point
         if fn.uses_all_variables:
