@@ -6,9 +6,11 @@ forward kinematics of :meth:`.fast_kinematics.FastChain.columns`, the quintics o
 :func:`.dynamics.quintic_rate`, the task of :meth:`.task.EndEffectorTask.pose_and_rate`, the
 CLIK twist and Cramer's rule of :func:`.fast_kinematics.solve3`, unrolled for that chain and
 state. It is the loop-based path written out: the same floating-point operations in the same
-order, so the same floats (a zero's sign aside). What the generation removes is work whose
-result is known from the geometry alone: a product by a constant 0 or 1 of the chain's
-axes, offsets and columns, the forward kinematics before the first revolute joint.
+order, so the same floats wherever they are finite (a zero's sign aside). What the
+generation removes is work whose result is known from the geometry alone: a product by a
+constant 0 or 1 of the chain's axes, offsets and columns, the forward kinematics before the
+first revolute joint. (With a non-finite rate the loop-based path's ``0 * inf`` gives
+``nan`` where the generated code has no product; the run stops as non-finite either way.)
 
 Conventions: ``yl`` is the state as a list of floats, the joints first (metres, radians),
 then the maneuver plans (6 floats per joint, :data:`.dynamics.PLAN_FIELDS`); ``rates``
