@@ -272,6 +272,18 @@ class PointView:
             return (m == 0) == (atom.kind == "eq")
         return m > 0 if m != 0 else atom.kind == "ge"
 
+    def clearly(self, atom: Atom) -> bool | None:
+        """The atom's truth where it is off its band (``holds_now`` and ``holds_after`` agree
+        there and need no slope), else ``None``; ``None`` also where it cannot be evaluated
+        (the full evaluation raises then, if it gets to the atom)."""
+        try:
+            s = self.value(atom)
+            if abs(s) <= self.band(atom):
+                return None
+        except (HybridAutomatonError, ArithmeticError, ValueError, TypeError):
+            return None
+        return s > 0 if atom.kind in ("ge", "gt") else atom.kind == "ne"
+
     def holds_now(self, atom: Atom) -> bool:
         """Whether the atom holds at this instant (closed non-strict, strict just after,
         spent surfaces just after)."""

@@ -18,7 +18,9 @@ __all__ = [
     "Or",
     "condition_atoms",
     "condition_text",
+    "decided_condition",
     "evaluate_condition",
+    "evaluate_condition_decided_first",
 ]
 
 AtomKind = Literal["ge", "gt", "eq", "ne"]
@@ -90,6 +92,33 @@ def evaluate_condition(cond: Condition, truth: Callable[[Atom], bool]) -> bool:
     if isinstance(cond, And):
         return all(evaluate_condition(c, truth) for c in cond.children)
     return any(evaluate_condition(c, truth) for c in cond.children)
+
+
+def decided_condition(cond: Condition, known: Callable[[Atom], bool | None]) -> bool | None:
+    """Kleene's three-valued evaluation: ``cond``'s truth where the atoms ``known`` decides
+    (``True``/``False``) settle it, else ``None``. A conjunction is false once one child is,
+    whatever the undecided ones; a disjunction true once one is (short-circuit)."""
+    if isinstance(cond, Atom):
+        return known(cond)
+    stop = not isinstance(cond, And)  # the value that settles this node
+    result: bool | None = not stop
+    for c in cond.children:
+        value = decided_condition(c, known)
+        if value is stop:
+            return stop
+        if value is None:
+            result = None
+    return result
+
+
+def evaluate_condition_decided_first(
+    cond: Condition, known: Callable[[Atom], bool | None], truth: Callable[[Atom], bool]
+) -> bool:
+    """:func:`evaluate_condition` with ``truth``, after a pass with the cheaper ``known``
+    (``None`` where it cannot tell; where it tells, it must agree with ``truth``): the costly
+    truths are computed only when the decided atoms leave ``cond`` open."""
+    decided = decided_condition(cond, known)
+    return decided if decided is not None else evaluate_condition(cond, truth)
 
 
 def condition_text(cond: Condition) -> str:

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from .boundary import AtomScales, PointView, surface_key
+from .condition_tree import evaluate_condition_decided_first
 from .errors import HybridAutomatonError
 from .expressions import condition_atoms, evaluate_condition
 from .model import Edge, FloatArray, HybridAutomaton
@@ -126,14 +127,14 @@ class DiscretePhase:
                     forced_ok = self.time_cannot_pass(loc, t, y)
                 if not forced_ok:
                     continue
-            if not evaluate_condition(edge.guard, view.holds_now):
+            if not evaluate_condition_decided_first(edge.guard, view.clearly, view.holds_now):
                 continue
             y_new = self.reset(idx, t, y)
             target = self.ca.locations[edge.target]
             tview = self.view(target, t, y_new, self.spent)
             if (
                 self.opt.target_invariant == "check"
-                and not evaluate_condition(target.invariant, tview.holds_now)
+                and not evaluate_condition_decided_first(target.invariant, tview.clearly, tview.holds_now)
                 and not self.euler_reenters(target, t, y_new)
             ):
                 continue
@@ -157,7 +158,8 @@ class DiscretePhase:
 
     def can_flow(self, loc: CompiledLocation, t: float, y: FloatArray) -> bool:
         """Whether the invariant holds at ``(t, y)`` and just after along the flow."""
-        return evaluate_condition(loc.invariant, self.view(loc, t, y).holds_after)
+        view = self.view(loc, t, y)
+        return evaluate_condition_decided_first(loc.invariant, view.clearly, view.holds_after)
 
     def euler_reenters(self, loc: CompiledLocation, t: float, y: FloatArray) -> bool:
         """Euler only: whether the flow from ``(t, y)`` re-enters the invariant soon.
