@@ -152,17 +152,21 @@ class AvoidanceDynamics:
         key = (state, t, y.tobytes())
         if key == self._rates_key:
             return self._rate_list
+        rates = self.rate_function(state)(t, y.tolist())
+        if rates is None:  # singular: the reference path raises the error with its details
+            rates = self.reference_joint_rates(state, t, y).tolist()
+        self._rates_key, self._rate_list, self._rates = key, rates, None
+        return rates
+
+    def rate_function(self, state: str) -> RateFunction:
+        """The generated ``rates(t, yl)`` of ``state`` (:mod:`.rate_code`), written on first use."""
         fn = self._rate_functions.get(state)
         if fn is None:
             task = self.cs.task
             fn = joint_rate_function(self.kin.fast, self.pri_idx[state], self.sec_idx[state],
                                      task.hot_moves, task.xi0, self.K, self.rtol)
             self._rate_functions[state] = fn
-        rates = fn(t, y.tolist())
-        if rates is None:  # singular: the reference path raises the error with its details
-            rates = self.reference_joint_rates(state, t, y).tolist()
-        self._rates_key, self._rate_list, self._rates = key, rates, None
-        return rates
+        return fn
 
     def reference_joint_rates(self, state: str, t: float, y: FloatArray) -> FloatArray:
         """:meth:`joint_rates` by loops over the chain (:class:`~.fast_kinematics.FastChain`,
@@ -204,12 +208,16 @@ class AvoidanceDynamics:
         return np.array(rates)
 
     def flow(self, state: str) -> Callable[[float, FloatArray], FloatArray]:
-        """``dy/dt`` in ``state``: the joint rates, zero for the plan variables."""
-        n, rate_list, zeros = self.n, self.rate_list, np.zeros
+        """``dy/dt`` in ``state``: the joint rates, zero for the plan variables. The solver's
+        points are new ones: the generated function is called without the memo of
+        :meth:`rate_list` (which the signals and resets at one point share)."""
+        n, rate_list, zeros, functions = self.n, self.rate_list, np.zeros, self._rate_functions
 
         def f(t: float, y: FloatArray) -> FloatArray:
+            rates_of = functions.get(state) or self.rate_function(state)
+            rates = rates_of(t, y.tolist())
             dy = zeros(len(y))
-            dy[:n] = rate_list(state, t, y)
+            dy[:n] = rates if rates is not None else rate_list(state, t, y)  # (that one raises)
             return dy
 
         return f
