@@ -203,7 +203,13 @@ def dense_bytes(dense: Any) -> int:
     """Approximate memory of a ``solve_ivp`` dense output (its interpolants' arrays)."""
     total = 0
     for interp in getattr(dense, "interpolants", ()) or ():
-        for value in vars(interp).values():
-            if isinstance(value, np.ndarray):
-                total += value.nbytes
+        kind = type(interp).__name__
+        if kind == "RkDenseOutput":  # its only arrays (the loop below gives the same sum)
+            total += interp.Q.nbytes + interp.y_old.nbytes
+        elif kind == "Dop853DenseOutput":
+            total += interp.F.nbytes + interp.y_old.nbytes
+        else:
+            for value in vars(interp).values():
+                if isinstance(value, np.ndarray):
+                    total += value.nbytes
     return total

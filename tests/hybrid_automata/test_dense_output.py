@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import scipy.integrate
 
-from hybrid_automata.dense_output import PiecewiseDense, rk_stack, solution_values, step_spans
+from hybrid_automata.dense_output import PiecewiseDense, dense_bytes, rk_stack, solution_values, step_spans
 from hybrid_automata.stepping import integrate_flow
 
 
@@ -123,3 +124,13 @@ def test_many_segments_are_evaluated_together_as_one_by_one(method: str) -> None
     for dense, ts, values in zip(denses, points, found, strict=True):
         own = solution_values(dense, ts) if hasattr(dense, "ts") else dense(ts)
         np.testing.assert_array_equal(values, own.T)
+
+
+@pytest.mark.parametrize("method", ["RK23", "RK45", "DOP853", "Radau", "LSODA"])
+def test_dense_bytes_counts_every_array_of_every_interpolant(method: str) -> None:
+    sol = scipy.integrate.solve_ivp(lambda t, y: [y[1], -y[0]], (0.0, 3.0), [1.0, 0.0], method=method,
+                                    dense_output=True)
+    arrays = [v for i in sol.sol.interpolants for v in vars(i).values() if isinstance(v, np.ndarray)]
+    expected = sum(a.nbytes for a in arrays)
+    assert dense_bytes(sol.sol) == expected > 0
+    assert dense_bytes(None) == 0
