@@ -171,6 +171,20 @@ class LocationFunctions:
         out: list[float] = (C @ dy + e).tolist()
         return out
 
+    @property
+    def affine_slope_rows(self) -> tuple[FloatArray, list[float]]:
+        """``(C, e)`` of :meth:`affine_slopes` (``ds/dt = C . dy + e``; rows of non-affine atoms
+        zero). Requires some affine atom."""
+        rows = self._slope_rows
+        assert rows is not None
+        return rows[0], self._slope_e
+
+    @functools.cached_property
+    def _slope_e(self) -> list[float]:
+        rows = self._slope_rows
+        assert rows is not None
+        return rows[1].tolist()
+
     @functools.cached_property
     def _slope_rows(self) -> tuple[FloatArray, FloatArray, list[bool]] | None:
         """``(C, e, mask)`` of :attr:`affine_atoms` with the rows of non-affine atoms zero."""

@@ -14,7 +14,7 @@ from .dense_output import StepSpans
 from .errors import HybridAutomatonError
 from .expressions import Atom
 from .runtime import CompiledLocation
-from .stepping import current_tangent, solution_tangent
+from .stepping import current_interpolant, current_tangent, solution_tangent
 
 __all__ = ["SlotValues"]
 
@@ -82,6 +82,8 @@ class SlotValues:
         self._signs_key: StepSpans | None = None
         self._signs: tuple[np.ndarray, np.ndarray] | None = None
         self._rows: Any = False  # _affine_rows, computed on first use
+        self._step_key: Any = None  # the solver step _step_rows is for
+        self._step_rows: list[list[float]] = []
 
     def _tangent(self, t: float) -> np.ndarray | None:
         if not self.following:
@@ -136,14 +138,19 @@ class SlotValues:
             if abs(s) > band:
                 continue
             if scales is not None:
-                if dy is None:
-                    dy = self._direction(t, y)
                 mask = fns.affine_mask
                 if mask is not None and mask[col]:  # the finite difference in closed form
-                    if exact is None:
-                        exact = fns.affine_slopes(dy)
-                    d = exact[col]
+                    found = self._slope_in_step(t, col)
+                    if found is None:
+                        if dy is None:
+                            dy = self._direction(t, y)
+                        if exact is None:
+                            exact = fns.affine_slopes(dy)
+                        found = exact[col]
+                    d = found
                 else:
+                    if dy is None:
+                        dy = self._direction(t, y)
                     if ahead is None:
                         ahead, h = atoms_ahead(self._loc, t, y, dy), probe_step(t)
                     d = (ahead[col] - s) / h if ahead else 0.0
@@ -154,6 +161,29 @@ class SlotValues:
             if resting:
                 psi[i] = s + band if a.kind == "ge" else s - band
         return psi
+
+    def _slope_in_step(self, t: float, col: int) -> float | None:
+        """``ds/dt`` of affine atom ``col`` along the solver's current RK23/RK45 step at ``t``:
+        ``(C Q)[col] . [1, 2x, 3x^2, ...] + e[col]``, the product ``C Q`` once per step (the
+        same slope as ``C . tangent + e``, summed in another order). ``None`` when the points
+        are not the solver's (not following, or the scan's finished segment), or the step is of
+        another method."""
+        if not self.following or self.trajectory is not None:
+            return None
+        interp = current_interpolant()
+        if interp is None or type(interp).__name__ != "RkDenseOutput":
+            return None
+        if not interp.t_min <= t <= interp.t_max:
+            return None
+        if interp is not self._step_key:
+            C, _ = self._loc.functions.affine_slope_rows
+            self._step_key, self._step_rows = interp, (C @ interp.Q).tolist()
+        x = (t - interp.t_old) / interp.h
+        d, xk = 0.0, 1.0
+        for k, q in enumerate(self._step_rows[col]):
+            d += (k + 1) * q * xk
+            xk *= x
+        return d + self._loc.functions.affine_slope_rows[1][col]
 
     def _direction(self, t: float, y: np.ndarray) -> np.ndarray:
         """The tangent at ``(t, y)`` along which slopes are taken: the solution's while

@@ -28,7 +28,14 @@ import scipy.optimize
 
 from .model import FloatArray
 
-__all__ = ["SOLVERS", "FlowResult", "integrate_flow", "interpolant_tangent", "solution_tangent"]
+__all__ = [
+    "SOLVERS",
+    "FlowResult",
+    "current_interpolant",
+    "integrate_flow",
+    "interpolant_tangent",
+    "solution_tangent",
+]
 
 #: The solver classes behind the ``method`` names (those of ``solve_ivp``).
 SOLVERS: dict[str, type[scipy.integrate.OdeSolver]] = {
@@ -79,6 +86,11 @@ class _Context(threading.local):
 
 
 _CONTEXT = _Context()
+
+
+def current_interpolant() -> Any:
+    """The dense output of the step the solver is in (``None`` outside a step)."""
+    return _CONTEXT.interpolant
 
 
 def current_tangent(t: float) -> FloatArray | None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import scipy.integrate
 
 from hybrid_automata.model import HybridAutomaton
@@ -78,3 +79,29 @@ def test_a_self_loops_target_term_reads_the_flow_at_the_reset_state() -> None:
         assert term(0.5, on_solution) > 0.0
     finally:
         own.following, own.trajectory = False, None
+
+
+def test_the_slope_in_a_solver_step_is_the_tangents() -> None:
+    """Inside an RK45 step the affine atoms' slopes come from ``C Q`` once per step; they are
+    ``C . tangent + e`` summed in another order (equal to rounding)."""
+    import hybrid_automata.stepping as stepping
+
+    slots, compiled = _slots_of_a_self_loop()
+    solver = scipy.integrate.RK45(lambda t, y: np.array([y[1], -y[0]]), 0.0, np.array([1.0, 0.5]), 10.0)
+    solver.step()
+    interp = solver.dense_output()
+    C, e = compiled.functions.affine_slope_rows  # type: ignore[attr-defined]
+    slots.following = True  # type: ignore[attr-defined]
+    stepping._CONTEXT.interpolant = interp
+    try:
+        for t in np.linspace(interp.t_min, interp.t_max, 5):
+            tangent = stepping.interpolant_tangent(interp, float(t))
+            for col in range(len(e)):
+                got = slots._slope_in_step(float(t), col)  # type: ignore[attr-defined]
+                assert got is not None
+                assert got == pytest.approx(float(C[col] @ tangent + e[col]), rel=1e-13, abs=1e-15)
+        assert slots._slope_in_step(interp.t_max + 1.0, 0) is None  # type: ignore[attr-defined]
+    finally:
+        stepping._CONTEXT.interpolant = None
+        slots.following = False  # type: ignore[attr-defined]
+    assert slots._slope_in_step(float(interp.t_min), 0) is None  # type: ignore[attr-defined]
