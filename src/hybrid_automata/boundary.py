@@ -264,9 +264,9 @@ class PointView:
         """Whether the atom holds just after this point along the flow."""
         s = self.value(atom)
         if abs(s) > self.band(atom):
-            return s > 0 if atom.kind in ("ge", "gt") else atom.kind == "ne"
+            return _sign_truth(atom, s)
         if self.crossing_ahead(atom):
-            return s > 0 if atom.kind in ("ge", "gt") else atom.kind == "ne"
+            return _sign_truth(atom, s)
         m = self.moving(atom)
         if atom.kind in ("eq", "ne"):
             return (m == 0) == (atom.kind == "eq")
@@ -282,18 +282,23 @@ class PointView:
                 return None
         except (HybridAutomatonError, ArithmeticError, ValueError, TypeError):
             return None
-        return s > 0 if atom.kind in ("ge", "gt") else atom.kind == "ne"
+        return _sign_truth(atom, s)
 
     def holds_now(self, atom: Atom) -> bool:
         """Whether the atom holds at this instant (closed non-strict, strict just after,
         spent surfaces just after)."""
         s = self.value(atom)
         if abs(s) > self.band(atom):
-            return s > 0 if atom.kind in ("ge", "gt") else atom.kind == "ne"
+            return _sign_truth(atom, s)
         if atom.kind in ("gt", "ne") or surface_key(atom) in self.spent:
             return self.holds_after(atom)
         # Closed: ``>=`` and ``==`` hold on their boundary, unless an exact crossing is ahead.
         return not (self.crossing_ahead(atom) and (atom.kind == "eq" or s < 0))
+
+
+def _sign_truth(atom: Atom, s: float) -> bool:
+    """The atom's truth from the sign of ``s`` alone (``s`` off its band)."""
+    return s > 0 if atom.kind in ("ge", "gt") else atom.kind == "ne"
 
 
 class BoundaryError(HybridAutomatonError, ArithmeticError):

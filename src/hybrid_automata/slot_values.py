@@ -83,7 +83,8 @@ class SlotValues:
         self._signs: tuple[np.ndarray, np.ndarray] | None = None
         self._rows: Any = False  # _affine_rows, computed on first use
         self._step_key: Any = None  # the solver step _step_rows is for
-        self._step_rows: list[list[float]] = []
+        self._step_rows: list[list[float]] = []  # C Q of that step, per slot column
+        self._step_e: list[float] = []
 
     def _tangent(self, t: float) -> np.ndarray | None:
         if not self.following:
@@ -176,14 +177,14 @@ class SlotValues:
         if not interp.t_min <= t <= interp.t_max:
             return None
         if interp is not self._step_key:
-            C, _ = self._loc.functions.affine_slope_rows
+            C, self._step_e = self._loc.functions.affine_slope_rows
             self._step_key, self._step_rows = interp, (C @ interp.Q).tolist()
         x = (t - interp.t_old) / interp.h
         d, xk = 0.0, 1.0
         for k, q in enumerate(self._step_rows[col]):
             d += (k + 1) * q * xk
             xk *= x
-        return d + self._loc.functions.affine_slope_rows[1][col]
+        return d + self._step_e[col]
 
     def _direction(self, t: float, y: np.ndarray) -> np.ndarray:
         """The tangent at ``(t, y)`` along which slopes are taken: the solution's while

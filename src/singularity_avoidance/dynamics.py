@@ -211,11 +211,10 @@ class AvoidanceDynamics:
         """``dy/dt`` in ``state``: the joint rates, zero for the plan variables. The solver's
         points are new ones: the generated function is called without the memo of
         :meth:`rate_list` (which the signals and resets at one point share)."""
-        n, rate_list, zeros, functions = self.n, self.rate_list, np.zeros, self._rate_functions
+        n, rate_list, zeros = self.n, self.rate_list, np.zeros
 
         def f(t: float, y: FloatArray) -> FloatArray:
-            rates_of = functions.get(state) or self.rate_function(state)
-            rates = rates_of(t, y.tolist())
+            rates = self.rate_function(state)(t, y.tolist())
             dy = zeros(len(y))
             dy[:n] = rates if rates is not None else rate_list(state, t, y)  # (that one raises)
             return dy
