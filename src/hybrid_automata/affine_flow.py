@@ -12,6 +12,7 @@ rounding.
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
@@ -21,7 +22,7 @@ from sympy.solvers.solveset import NonlinearError
 from .codegen import Output
 from .model import FloatArray
 
-__all__ = ["AFFINE_MIN_VARIABLES", "affine_rows", "affine_split"]
+__all__ = ["AFFINE_MIN_VARIABLES", "affine_rows", "affine_rows_with_constants", "affine_split"]
 
 #: Fewest state variables for which an affine flow is evaluated as a matrix product.
 AFFINE_MIN_VARIABLES = 16
@@ -85,35 +86,52 @@ def affine_rows(
     The symbolic work is done once per process and expressions: the coefficients are compiled
     as a function of the parameters (:func:`_coefficients`), so models that differ only in
     their parameters' values (a campaign's examples) cost one call of it."""
+    C, e, _, affine = affine_rows_with_constants(exprs, variables, parameters)
+    return C, e, affine
+
+
+def affine_rows_with_constants(
+    exprs: tuple[sympy.Expr, ...],
+    variables: tuple[str, ...],
+    parameters: Mapping[str, float] | None = None,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """:func:`affine_rows` with the constants: ``(C, e, d, affine)``, ``expr_i = C[i] . y +
+    e[i] t + d[i]`` where ``affine[i]`` (``d`` zero elsewhere, and ``nan`` where the
+    constant is undefined at these parameters, as ``-1/c`` at ``c = 0``)."""
     names = tuple(sorted(parameters)) if parameters else ()
     rows = _coefficients(exprs, variables, names)
     values = [float(parameters[k]) for k in names] if parameters else []
     C = np.zeros((len(exprs), len(variables)))
     e = np.zeros(len(exprs))
+    d = np.zeros(len(exprs))
     affine = np.zeros(len(exprs), dtype=bool)
-    for i, fn in rows:
+    for i, fn, constant in rows:
         try:
             row = np.array(fn(*values), dtype=float)
         except (ArithmeticError, ValueError, TypeError):  # 1/k at k = 0: nothing is known
             continue
         if np.isfinite(row).all():
             C[i], e[i], affine[i] = row[:-1], row[-1], True
-    for array in (C, e, affine):
+            try:
+                d[i] = float(constant(*values))
+            except (ArithmeticError, ValueError, TypeError):  # the atom is undefined there
+                d[i] = math.nan
+    for array in (C, e, d, affine):
         array.flags.writeable = False
-    return C, e, affine
+    return C, e, d, affine
 
 
 @functools.lru_cache(maxsize=1024)
 def _coefficients(
     exprs: tuple[sympy.Expr, ...], variables: tuple[str, ...], parameters: tuple[str, ...]
-) -> tuple[tuple[int, Callable[..., Sequence[float]]], ...]:
+) -> tuple[tuple[int, Callable[..., Sequence[float]], Callable[..., float]], ...]:
     """For each expression affine in the variables and ``t`` with coefficients that read only
     the ``parameters``: its index and a function of the parameters' values giving its
-    coefficients ``(C[i], e[i])``."""
+    coefficients ``(C[i], e[i])``, and one giving its constant ``d[i]``."""
     allowed = set(variables) | {"t"}
     constant = set(parameters)
     args = [sympy.Symbol(k, real=True) for k in parameters]
-    out: list[tuple[int, Callable[..., Sequence[float]]]] = []
+    out: list[tuple[int, Callable[..., Sequence[float]], Callable[..., float]]] = []
     for i, expr in enumerate(exprs):
         names = {str(s) for s in expr.free_symbols}
         if not names <= allowed | constant:
@@ -121,13 +139,14 @@ def _coefficients(
         by_name = {str(s): s for s in expr.free_symbols}
         symbols = [by_name.get(v, sympy.Symbol(v, real=True)) for v in (*variables, "t")]
         try:
-            A, _ = sympy.linear_eq_to_matrix([expr], symbols)
+            A, b = sympy.linear_eq_to_matrix([expr], symbols)
         except (NonlinearError, ValueError, TypeError):
             continue
-        row = list(A.row(0))
+        row = list(A.row(0))  # expr = A . (y, t) - b
         if not all({str(s) for s in a.free_symbols} <= constant for a in row):
             continue  # a coefficient that reads a variable: not affine
         if any(a.has(sympy.I, sympy.zoo, sympy.nan, sympy.oo, -sympy.oo) for a in row):
             continue
-        out.append((i, sympy.lambdify(args, row, modules="math")))
+        coefficients = sympy.lambdify(args, row, modules="math")
+        out.append((i, coefficients, sympy.lambdify(args, -b[0], modules="math")))
     return tuple(out)

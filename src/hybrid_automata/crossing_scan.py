@@ -21,6 +21,7 @@ import scipy.optimize
 
 from .dense_output import rk_arrays, step_spans
 from .events import SegmentEvent
+from .step_bounds import short_segment_steps
 from .stepping import point_evaluator
 
 __all__ = ["first_hidden_crossing"]
@@ -107,10 +108,14 @@ def steps_to_scan(
     undecided and that one moves. For an edge whose event also holds a target-invariant term,
     only a guard decided false counts. An event decided on every step that is scanned is not
     looked at. Events with an offset or a gate (after a stalled segment), or with no tree,
-    make every step scanned; so does a segment of at most :data:`SKIP_MIN_STEPS` steps (the
-    rule would cost more than it saves)."""
+    make every step scanned. A segment of at most :data:`SKIP_MIN_STEPS` steps gets the same
+    rule in scalar code instead (:func:`~hybrid_automata.step_bounds.short_segment_steps`,
+    which splits undecided steps and needs the whole segment decided), or is scanned whole:
+    there the array work of this one would cost more than it saves."""
     n_steps = len(sol.t) - 1
     if n_steps <= SKIP_MIN_STEPS:
+        if short_segment_steps(events, sol):
+            return np.zeros(n_steps, dtype=bool), []
         return None, events
     for ev in events:
         if ev.slots is None or ev.decided_by is None or ev.offset or ev.gate > -math.inf:
@@ -142,10 +147,11 @@ def steps_to_scan(
     return need, [ev for ev, u in zip(events, undecided, strict=True) if u[need].any()]
 
 
-#: Segments of at most this many solver steps are scanned without the skip rule: there its
-#: bounds cost more than the vectorised scan they save (``python benchmarks/bench_engine.py``:
-#: with the rule on every segment the ball and the thermostat, 3 to 8 steps a segment, ran
-#: 5-15 % slower; the N-chain's 12-step segments ran up to 7 % faster).
+#: Segments of at most this many solver steps get the scalar rule of
+#: :mod:`hybrid_automata.step_bounds` instead of the vectorised one: there the array bounds
+#: cost more than the vectorised scan they save (``python benchmarks/bench_engine.py``: with
+#: the vectorised rule on every segment the ball and the thermostat, 3 to 8 steps a segment,
+#: ran 5-15 % slower; the N-chain's 12-step segments ran up to 7 % faster).
 SKIP_MIN_STEPS = 10
 
 

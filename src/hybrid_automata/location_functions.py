@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import sympy
 
-from .affine_flow import affine_rows, affine_split
+from .affine_flow import affine_rows, affine_rows_with_constants, affine_split
 from .code_cache import compile_vector
 from .codegen import Output, VectorFunction, describe_point
 from .errors import EvaluationError
@@ -154,6 +154,12 @@ class LocationFunctions:
         parameters are put in; see
         :func:`~hybrid_automata.affine_flow.affine_rows`)."""
         return affine_rows(tuple(a.s.sym for a in self.atoms), self.variables, self.parameters)
+
+    @property
+    def affine_atoms_with_constants(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """``(C, e, d, affine)``: :attr:`affine_atoms` with the constants, atom ``i`` being
+        ``C[i] . y + e[i] t + d[i]`` where ``affine[i]``."""
+        return affine_rows_with_constants(tuple(a.s.sym for a in self.atoms), self.variables, self.parameters)
 
     @property
     def affine_mask(self) -> list[bool] | None:

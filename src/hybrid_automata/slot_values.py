@@ -82,6 +82,7 @@ class SlotValues:
         self._signs_key: StepSpans | None = None
         self._signs: tuple[np.ndarray, np.ndarray] | None = None
         self._rows: Any = False  # _affine_rows, computed on first use
+        self._slot_shape: Any = False  # affine_slot_shape, computed on first use
         self._step_key: Any = None  # the solver step _step_rows is for
         self._step_rows: list[list[float]] = []  # C Q of that step, per slot column
         self._step_e: list[float] = []
@@ -289,6 +290,45 @@ class SlotValues:
             moving = (floor - slack > beta * h) & (h > 0) & affine
         self._signs = (np.where(kept, np.sign(s0), 0.0).T, moving.T)
         return self._signs
+
+    @property
+    def event_tol(self) -> float:
+        return self._event_tol
+
+    def raw_at(self, t: float, y: np.ndarray) -> list[float]:
+        """Plain ``s`` of every slot at one point, without the resting work and without
+        touching the remembered point (do not modify the list);
+        :class:`~hybrid_automata.boundary.BoundaryError` where an atom is undefined."""
+        return self._values(t, y)
+
+    def affine_slot_shape(self) -> tuple[tuple[Any, ...], tuple[float, ...], list[str]] | None:
+        """The slots' affine forms for generated code: ``(structure, values, kinds)`` where
+        ``structure`` has per slot ``None`` (not affine) or ``(variables, reads_t)`` for
+        ``s = sum_v c_v y_v + e t + d`` (``variables`` the indices with ``c_v != 0``),
+        ``values`` holds per affine slot ``c_v, |c_v|`` for each of its variables, then ``e``
+        if it reads ``t``, then ``d``; ``kinds`` the atoms' kinds. ``None`` when no slot's
+        atom is affine. (The structure is shared by models that differ in parameters.)"""
+        if self._slot_shape is False:
+            C_all, e_all, d_all, affine_all = self._loc.functions.affine_atoms_with_constants
+            cols = self._columns
+            if not affine_all[cols].any():
+                self._slot_shape = None
+            else:
+                structure: list[tuple[tuple[int, ...], bool] | None] = []
+                values: list[float] = []
+                for col in cols:
+                    if not affine_all[col] or not math.isfinite(d_all[col]):
+                        structure.append(None)
+                        continue
+                    used = tuple(int(v) for v in np.flatnonzero(C_all[col]))
+                    structure.append((used, bool(e_all[col])))
+                    for v in used:
+                        values += [float(C_all[col, v]), abs(float(C_all[col, v]))]
+                    if e_all[col]:
+                        values.append(float(e_all[col]))
+                    values.append(float(d_all[col]))
+                self._slot_shape = (tuple(structure), tuple(values), [a.kind for a in self.atoms])
+        return self._slot_shape
 
     @property
     def has_affine_atoms(self) -> bool:
