@@ -4,7 +4,6 @@ claim it makes holds on a fine grid, and it changes no run."""
 from __future__ import annotations
 
 import math
-import random
 from typing import Any
 
 import numpy as np
@@ -13,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import hybrid_automata.crossing_scan as crossing_scan
-from hybrid_automata import step_bounds
+from hybrid_automata import affine_steps, step_bounds
 from hybrid_automata.model import HybridAutomaton, edge_from_text, location_from_text
 from hybrid_automata.simulate import simulate
 
@@ -167,36 +166,10 @@ def test_scalar_rule_changes_no_jump(w: float, level: float, tilt: float, method
     assert with_rule == without
 
 
-def test_bernstein_forms_agree_with_the_general_formula() -> None:
-    rng = random.Random(3)
-    for n in (3, 4):
-        for _ in range(200):
-            a = [rng.uniform(-1, 1) for _ in range(n)]
-            s0, X = rng.uniform(-1, 1), rng.uniform(0.01, 1.0)
-            d = [s0] + [ak * X ** (k + 1) for k, ak in enumerate(a)]
-            general = [sum(w * di for w, di in zip(row, d, strict=False)) for row in step_bounds._WEIGHTS[n]]
-            assert step_bounds._bernstein(s0, a, X) == pytest.approx(general, abs=1e-14)
-
-
-def test_bernstein_pieces_bound_the_polynomial() -> None:
-    """de Casteljau halving keeps each piece's coefficients a bound of the polynomial there."""
-    rng = random.Random(5)
-    for _ in range(100):
-        a = [rng.uniform(-1, 1) for _ in range(4)]
-        s0, X = rng.uniform(-1, 1), rng.uniform(0.1, 1.0)
-        pieces = [step_bounds._bernstein(s0, a, X)]
-        for _ in range(3):
-            pieces = [half for b in pieces for half in step_bounds._halves(b)]
-        for p, b in enumerate(pieces):
-            xs = np.linspace(X * p / len(pieces), X * (p + 1) / len(pieces), 50)
-            values = s0 + sum(ak * xs ** (k + 1) for k, ak in enumerate(a))
-            assert min(b) - 1e-12 <= values.min() and values.max() <= max(b) + 1e-12
-
-
 def test_tree_spans() -> None:
-    up, down = step_bounds.SlotSpan(-1.0, 1.0, 1), step_bounds.SlotSpan(-1.0, 1.0, -1)
-    high = step_bounds.SlotSpan(2.0, 3.0, 0)
-    low = step_bounds.SlotSpan(-3.0, -2.0, 0)
+    up, down = affine_steps.SlotSpan(-1.0, 1.0, 1), affine_steps.SlotSpan(-1.0, 1.0, -1)
+    high = affine_steps.SlotSpan(2.0, 3.0, 0)
+    low = affine_steps.SlotSpan(-3.0, -2.0, 0)
     spans = [up, down, high, low]
     span = step_bounds.tree_span
     assert span(("min", [("slot", 0), ("slot", 2)]), spans) == (-1.0, 1.0, 1)  # the lower one rules
@@ -204,7 +177,7 @@ def test_tree_spans() -> None:
     assert span(("min", [("slot", 0), ("slot", 1)]), spans).direction == 0  # opposite ways
     assert span(("max", [("slot", 0), ("slot", 0)]), spans).direction == 1  # one way
     assert span(("min", [("slot", 0), ("const", 5.0)]), spans).direction == 1
-    assert span(("band", 0, 1e-9), spans) == step_bounds.UNKNOWN
+    assert span(("band", 0, 1e-9), spans) == affine_steps.UNKNOWN
     assert span(("min", [("slot", 3), ("band", 0, 1e-9)]), spans).hi == -2.0  # negative whatever the band
 
 
