@@ -34,7 +34,6 @@ simulations; it is there for comparison.
 
 from __future__ import annotations
 
-import functools
 import math
 import time as _time
 from collections.abc import Callable
@@ -121,6 +120,24 @@ class _Runner:
         key = y.tobytes()
         if t == self._memo_t and loc is self._memo_loc and key == self._memo_y:
             return self._memo_dy.copy()
+        dy = self._flow(loc, t, y)
+        self._memo_t, self._memo_loc, self._memo_y, self._memo_dy = t, loc, key, dy
+        return dy
+
+    def _solver_rhs(self, loc: CompiledLocation) -> Callable[[float, FloatArray], FloatArray]:
+        """:meth:`_rhs` for the solver's calls: the remembered point is looked at (the first
+        call is at the segment's start), but the solver's own points are not remembered (it
+        never asks twice, and a slope at the stop is taken at the root, not at a step)."""
+
+        def fun(t: float, y: FloatArray) -> FloatArray:
+            if t == self._memo_t and loc is self._memo_loc and y.tobytes() == self._memo_y:
+                return self._memo_dy.copy()
+            return self._flow(loc, t, y)
+
+        return fun
+
+    def _flow(self, loc: CompiledLocation, t: float, y: FloatArray) -> FloatArray:
+        """One counted evaluation of ``loc``'s flow, with typed failures."""
         self._n_rhs += 1
         if self.progress is not None and self._n_rhs % _PROGRESS_EVERY == 0 and t > self._progress_t:
             self._progress_t = t
@@ -150,7 +167,6 @@ class _Runner:
                 t,
                 f"location {loc.name!r}: derivative of {', '.join(bad)} is not finite at t={t:.12g}",
             )
-        self._memo_t, self._memo_loc, self._memo_y, self._memo_dy = t, loc, key, dy
         return dy
 
     def _zeno(self) -> str | None:
@@ -172,7 +188,7 @@ class _Runner:
         """Flow from ``(t, y)`` until the first event or ``t_end``; append the segment."""
         events = segment_events(self.discrete, loc, t, y, self.stalled)
         max_step = loc.location.max_step or self.default_max_step
-        fun = functools.partial(self._rhs, loc)
+        fun = self._solver_rhs(loc)
         self.stats["solver_calls"] += 1
         t_bound = self._next_breakpoint(t, y)
         if self.opt.record != "dense":  # bounded memory: at most ~_CHUNK_STEPS steps a call
@@ -191,6 +207,7 @@ class _Runner:
                 atol=self.opt.atol,
                 max_step=max_step,
                 first_step=self.opt.first_step,
+                float_fun=True,
             )
             if sol.status == -1:
                 self.recorder.append(j, loc.name, sol.t, sol.y.T, sol.sol)

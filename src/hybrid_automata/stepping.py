@@ -54,6 +54,9 @@ _EPS = float(np.finfo(float).eps)
 _TANGENT_STEP = 1e-3
 
 
+#: The explicit Runge-Kutta methods: their steps call ``solver.fun`` and nothing else.
+_EXPLICIT = frozenset({"RK23", "RK45", "DOP853"})
+
 #: Steps in a row that do not advance time (LSODA can return such steps forever, e.g. for a
 #: derivative of 1e300) before the segment ends as a solver failure.
 _MAX_IDLE_STEPS = 100
@@ -151,16 +154,21 @@ def integrate_flow(
     atol: float,
     max_step: float,
     first_step: float | None = None,
+    float_fun: bool = False,
 ) -> FlowResult:
     """Integrate ``fun`` from ``(t0, y0)`` until ``t_bound`` or the first terminal event.
 
     ``events`` are callables ``g(t, y)`` with a ``direction`` attribute (as for
     ``solve_ivp``; all are terminal). Exceptions raised by ``fun`` or the events propagate.
+    With ``float_fun`` (``fun`` returns a float array of ``y``'s shape), the explicit RK
+    solvers' steps call ``fun`` itself, without SciPy's conversion and counting wrappers.
     """
     kwargs: dict[str, Any] = {"rtol": rtol, "atol": atol, "max_step": max_step}
     if first_step is not None:
         kwargs["first_step"] = first_step
     solver = SOLVERS[method](fun, t0, y0, t_bound, **kwargs)
+    if float_fun and method in _EXPLICIT:
+        solver.fun = fun  # the wrappers' work is done: float arrays, evaluations counted by fun
     directions = [float(getattr(ev, "direction", 0.0)) for ev in events]
     g = [float(ev(t0, y0)) for ev in events]
     ts: list[float] = [t0]
