@@ -26,6 +26,8 @@ clock cannot give for small changes::
         python benchmarks/bench_engine.py --only ball --runs 5   # minus --runs 0, divided by 5
 
 (one BLAS thread: OpenBLAS's idle threads made counts vary by 4 % from run to run);
+``--no-scan`` with ``--only`` skips the missed-crossing scan and its skip rule (not sound: it
+prices them);
 ``--per-call`` instead
 times one evaluation of a location's flow and of all its atoms against the loop's RHS;
 ``--split`` shows where a project run's time goes (solver loop, scan, segment events, rest).
@@ -415,7 +417,15 @@ def main() -> None:
     )
     parser.add_argument("--runs", type=int, default=1, help="with --only: the number of simulations")
     parser.add_argument("--hand", action="store_true", help="with --only: run the hand loop instead")
+    parser.add_argument(
+        "--no-scan", action="store_true",
+        help="with --only: skip the missed-crossing scan and its skip rule (NOT sound: prices the scan)",
+    )
     args = parser.parse_args()
+    if args.no_scan:
+        import hybrid_automata.simulate as sim_module
+
+        sim_module.first_hidden_crossing = lambda *a, **k: None  # type: ignore[assignment]
     if args.only:  # instruction counts: see the module docstring
         chosen = [c for c in cases(False) if c.name.startswith(args.only) or args.only in c.name]
         if not chosen:

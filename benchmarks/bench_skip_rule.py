@@ -5,7 +5,8 @@ sampled), interleaved in one process: medians of ``--repeat`` rounds, the steps 
 sampled, and the jump times compared (they must be equal).
 
 * ``ball``, ``thermostat``, ``chain32``: the systems of ``bench_engine.py`` (short segments:
-  the rule is not applied below ``crossing_scan.SKIP_MIN_STEPS`` steps);
+  up to ``crossing_scan.SKIP_MIN_STEPS`` steps get the rule in scalar code,
+  ``step_bounds.short_segment_steps``, and are skipped only when every step is decided);
 * ``peaks``: a rotation ``x = sin t`` switching at ``x = 0.5`` with ``max_step`` 0.05 (long
   segments of affine atoms: most steps provably hold no crossing);
 * ``sine``: the same switching on ``sin(5 x) = 0`` (non-affine atoms: the rule cannot decide,
