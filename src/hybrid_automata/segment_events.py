@@ -38,11 +38,12 @@ def _scalar(rob: Robustness, slots: SlotValues) -> Scalar:
 
 
 def _grid(rob: Robustness, slots: SlotValues) -> Grid:
-    """``rho`` over the first ``n`` grid points, for a tree that reads some slot."""
-    rho, psi = rob.compiled_grid, slots.grid
+    """``rho`` over the first ``n`` grid points, for a tree that reads some slot (compiled on
+    the first call: most segments are never scanned)."""
+    psi = slots.grid
 
     def g(ts: np.ndarray, ys: np.ndarray, n: int) -> np.ndarray:
-        return rho(psi(ts, ys))[:n]
+        return rob.compiled_grid(psi(ts, ys))[:n]
 
     return g
 
@@ -81,15 +82,18 @@ def _guarded(rob: Robustness, slots: SlotValues, term: Scalar) -> Scalar:
 
 
 def _guarded_grid(rob: Robustness, slots: SlotValues, term: Scalar) -> Grid:
-    """The grid version of :func:`_guarded`: the target term only where the guard holds."""
+    """The grid version of :func:`_guarded`: the target term only where the guard holds (the
+    guard's grid form compiled on the first call)."""
 
     constant = rob.constant
-    rho = rob.compiled_grid if constant is None else None
     psi = slots.grid
 
     def g(ts: np.ndarray, ys: np.ndarray, n: int) -> np.ndarray:
         # a fresh array either way: the target term is put in below
-        values = np.full(n, constant) if rho is None else np.array(rho(psi(ts, ys))[:n], dtype=float)
+        if constant is not None:
+            values = np.full(n, constant)
+        else:
+            values = np.array(rob.compiled_grid(psi(ts, ys))[:n], dtype=float)
         for j in np.flatnonzero(values >= 0):
             values[j] = min(values[j], term(float(ts[j]), np.ascontiguousarray(ys[:, j])))
         return values
