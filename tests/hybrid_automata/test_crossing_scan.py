@@ -62,6 +62,7 @@ def test_affine_sine_trap_misses_no_peak() -> None:
     assert tr.stats["missed_crossings_recovered"] == 10
 
 
+@pytest.mark.parametrize("threshold", [0, 10**9], ids=["vectorised", "scalar"])
 @settings(max_examples=15, deadline=None)
 @given(
     w=st.floats(0.5, 8.0),
@@ -69,14 +70,16 @@ def test_affine_sine_trap_misses_no_peak() -> None:
     tilt=st.floats(-0.02, 0.02),
     method=st.sampled_from(["RK23", "RK45", "DOP853"]),
 )
-def test_skip_rule_changes_no_jump(w: float, level: float, tilt: float, method: str) -> None:
+def test_skip_rule_changes_no_jump(threshold: int, w: float, level: float, tilt: float, method: str) -> None:
+    """Either form of the rule on every segment, however short (``SKIP_MIN_STEPS`` 0: the
+    vectorised one; huge: the scalar one of ``step_bounds``), against the scan of every step."""
     opts = {"t_end": 12.0, "max_step": math.inf, "method": method, "rtol": 1e-8, "atol": 1e-10}
-    threshold = crossing_scan.SKIP_MIN_STEPS
-    crossing_scan.SKIP_MIN_STEPS = 0  # the rule on every segment, however short
+    shipped = crossing_scan.SKIP_MIN_STEPS
+    crossing_scan.SKIP_MIN_STEPS = threshold
     try:
         with_rule = _jump_times(peaks(w, level, tilt), **opts)
     finally:
-        crossing_scan.SKIP_MIN_STEPS = threshold
+        crossing_scan.SKIP_MIN_STEPS = shipped
     real = crossing_scan.steps_to_scan
     crossing_scan.steps_to_scan = lambda events, sol: (None, events)  # type: ignore[assignment]
     try:

@@ -1,5 +1,6 @@
 """The scan's scalar skip rule for short segments (:mod:`hybrid_automata.step_bounds`): every
-claim it makes holds on a fine grid, and it changes no run."""
+claim it makes holds on a fine grid (that it changes no jump on sine traps is tested with
+the vectorised rule in ``test_crossing_scan.py``)."""
 
 from __future__ import annotations
 
@@ -8,8 +9,6 @@ from typing import Any
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 import hybrid_automata.crossing_scan as crossing_scan
 from hybrid_automata import affine_steps, step_bounds
@@ -140,30 +139,6 @@ def test_a_hidden_pair_of_crossings_is_not_decided(monkeypatch: pytest.MonkeyPat
     tr = simulate(peaks(3.0, 0.99999), t_end=20.0, max_step=math.inf)
     assert tr.stats["missed_crossings_recovered"] == 10
     assert any(undecided)
-
-
-@settings(max_examples=15, deadline=None)
-@given(
-    w=st.floats(0.5, 8.0),
-    level=st.floats(0.9, 0.999999),
-    tilt=st.floats(-0.02, 0.02),
-    method=st.sampled_from(["RK23", "RK45", "DOP853"]),
-)
-def test_scalar_rule_changes_no_jump(w: float, level: float, tilt: float, method: str) -> None:
-    opts = {"t_end": 12.0, "max_step": math.inf, "method": method, "rtol": 1e-8, "atol": 1e-10}
-    threshold = crossing_scan.SKIP_MIN_STEPS
-    crossing_scan.SKIP_MIN_STEPS = 10**9  # the scalar rule on every segment
-    try:
-        with_rule = [jp.t for jp in simulate(peaks(w, level, tilt), **opts).jumps]
-    finally:
-        crossing_scan.SKIP_MIN_STEPS = threshold
-    real = crossing_scan.steps_to_scan
-    crossing_scan.steps_to_scan = lambda events, sol: (None, events)  # type: ignore[assignment]
-    try:
-        without = [jp.t for jp in simulate(peaks(w, level, tilt), **opts).jumps]
-    finally:
-        crossing_scan.steps_to_scan = real  # type: ignore[assignment]
-    assert with_rule == without
 
 
 def test_tree_spans() -> None:
