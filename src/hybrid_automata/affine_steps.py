@@ -90,17 +90,8 @@ def slot_polys(
     return found
 
 
-def _near(
-    s0: float, s1: float, a: list[float], X: float, h: float, beta: float, slack: float, kind: str
-) -> SlotSpan | NearSlot:
-    """A slot within reach of zero: monotone by the crude slope bound ``|s'| >= |a_1| -
-    sum_(k >= 2) k |a_k| X^(k-1)`` (its range is then its ends'), else its Bernstein form."""
-    turn, xk = 0.0, 1.0
-    for k in range(1, len(a)):
-        xk *= X
-        turn += (k + 1) * abs(a[k]) * xk
-    if abs(a[0]) - turn > h * beta + 2 * len(a) * slack / X:
-        return SlotSpan(min(s0, s1) - slack, max(s0, s1) + slack, 1 if a[0] > 0 else -1)
+def _near(s0: float, a: list[float], X: float, beta: float, slack: float, kind: str) -> NearSlot:
+    """A slot within reach of zero that the crude bounds do not decide: its Bernstein form."""
     return NearSlot([_bernstein(s0, a, X)], X, beta, slack, kind)
 
 
@@ -146,6 +137,7 @@ def _polys_function(structure: tuple[Any, ...], K: int) -> Callable[..., Any]:
             for k in range(K)
         ]
         end = " + ".join(f"a[{k}] * X{k + 1}" for k in range(K))
+        turn = " + ".join(f"{k + 1}.0 * abs(a[{k}]) * X{k}" for k in range(1, K)) or "0.0"
         body += [
             f"    s0 = {s0}",
             f"    ts = {size or '0.0'}",
@@ -158,7 +150,10 @@ def _polys_function(structure: tuple[Any, ...], K: int) -> Callable[..., Any]:
             "    ends.append(s1)",
             "    if not isfinite(B + slack + s0): out.append(UNKNOWN)",
             "    elif abs(s0) > B + beta + slack: out.append(Span(s0 - B - slack, s0 + B + slack, 0))",
-            f"    else: out.append(near(s0, s1, a, X, h, beta, slack, kinds[{i}]))",
+            # the crude slope bound |a_1| - sum_(k >= 2) k |a_k| X^(k-1), written out
+            f"    elif abs(a[0]) - ({turn}) > h * beta + {2 * K} * slack / X:",
+            "        out.append(Span(min(s0, s1) - slack, max(s0, s1) + slack, 1 if a[0] > 0 else -1))",
+            f"    else: out.append(near(s0, a, X, beta, slack, kinds[{i}]))",
         ]
     head = [
         "def polys(h, t_old, X, Q, y_old, tol, values, kinds):",

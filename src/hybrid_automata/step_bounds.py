@@ -47,7 +47,7 @@ def tree_span(node: tuple[Any, ...], spans: Sequence[SlotSpan]) -> SlotSpan:
         return SlotSpan(c, c, 2)  # 2: constant, monotone both ways
     if tag not in ("min", "max"):  # band/absm: the sign is not a function of the bounds
         return UNKNOWN
-    kids = [tree_span(k, spans) for k in node[1]]
+    kids = [spans[k[1]] if k[0] == "slot" else tree_span(k, spans) for k in node[1]]
     if tag == "min":
         lo, hi = min(k.lo for k in kids), min(k.hi for k in kids)
     else:
