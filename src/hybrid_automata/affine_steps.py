@@ -104,10 +104,11 @@ def _polys_function(structure: tuple[Any, ...], K: int) -> Callable[..., Any]:
     (:meth:`~hybrid_automata.slot_values.SlotValues.affine_slot_shape`) and interpolants with
     ``K`` columns of ``Q``. Per step: each variable's travel ``h sum_k |Q_vk|`` once; per
     slot its value at the step's start ``s0 = c . y_old + e t_old + d``, the crude bound
-    ``B``, the band bound ``beta``, the rounding margin (256 ulps of the terms ``sum |c_v|
-    |y_v| + |e| |t|``, twice for the constant ``|d| <= |s| + terms``, of ``|s0|`` and of
-    ``B``: the value here and the atom's compiled value both lie within it of the exact
-    one), its power coefficients ``a_k`` and its value at ``X``."""
+    ``B``, the band bound ``beta``, the rounding margin (:data:`ULPS` ulps of the terms
+    ``sum |c_v| |y_v| + |e| |t|``, twice for the constant ``|d| <= |s| + terms``, of ``|s0|``
+    and of ``B``: the value here and the atom's compiled value both lie within it of the
+    exact one), its power coefficients ``a_k``, its value at ``X``, and the crude slope
+    bound."""
     key = (structure, K)
     fn = _POLYS.get(key)
     if fn is not None:
