@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import sympy
 
-from .affine_flow import affine_rows, affine_rows_with_constants, affine_split
+from .affine_flow import affine_rows_with_constants, affine_split
 from .code_cache import compile_vector
 from .codegen import Output, VectorFunction, describe_point
 from .errors import EvaluationError
@@ -153,12 +153,14 @@ class LocationFunctions:
         (names of variables, ``t`` and parameters only, number coefficients once the
         parameters are put in; see
         :func:`~hybrid_automata.affine_flow.affine_rows`)."""
-        return affine_rows(tuple(a.s.sym for a in self.atoms), self.variables, self.parameters)
+        C, e, _, affine = self.affine_atoms_with_constants
+        return C, e, affine
 
-    @property
+    @functools.cached_property
     def affine_atoms_with_constants(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """``(C, e, d, affine)``: :attr:`affine_atoms` with the constants, atom ``i`` being
-        ``C[i] . y + e[i] t + d[i]`` where ``affine[i]``."""
+        ``C[i] . y + e[i] t + d[i]`` where ``affine[i]`` (evaluated once per location; the
+        arrays are read-only)."""
         return affine_rows_with_constants(tuple(a.s.sym for a in self.atoms), self.variables, self.parameters)
 
     @property

@@ -125,13 +125,14 @@ class _Runner:
         return dy
 
     def _solver_rhs(self, loc: CompiledLocation) -> Callable[[float, FloatArray], FloatArray]:
-        """:meth:`_rhs` for the solver's calls: the remembered point is looked at (the first
-        call is at the segment's start), but the solver's own points are not remembered (it
-        never asks twice, and a slope at the stop is taken at the root, not at a step)."""
+        """:meth:`_rhs` for the solver's calls: the remembered point is looked at where the
+        time matches (the first call is at the segment's start), but the solver's other
+        points are not remembered (it never asks twice, and a slope at the stop is taken at
+        the root, not at a step)."""
 
         def fun(t: float, y: FloatArray) -> FloatArray:
-            if t == self._memo_t and loc is self._memo_loc and y.tobytes() == self._memo_y:
-                return self._memo_dy.copy()
+            if t == self._memo_t:  # (rare: the remembered point's full test is _rhs's)
+                return self._rhs(loc, t, y)
             return self._flow(loc, t, y)
 
         return fun

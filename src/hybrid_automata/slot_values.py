@@ -295,12 +295,6 @@ class SlotValues:
     def event_tol(self) -> float:
         return self._event_tol
 
-    def raw_at(self, t: float, y: np.ndarray) -> list[float]:
-        """Plain ``s`` of every slot at one point, without the resting work and without
-        touching the remembered point (do not modify the list);
-        :class:`~hybrid_automata.boundary.BoundaryError` where an atom is undefined."""
-        return self._values(t, y)
-
     def affine_slot_shape(self) -> tuple[tuple[Any, ...], tuple[float, ...], list[str]] | None:
         """The slots' affine forms for generated code: ``(structure, values, kinds)`` where
         ``structure`` has per slot ``None`` (not affine) or ``(variables, reads_t)`` for
