@@ -239,6 +239,13 @@ class VectorFunction:
             out = y[self._index].tolist()
         return out
 
+    @property
+    def raw_point(self) -> Callable[[float, Sequence[float], Sequence[float]], list[float]]:
+        """:meth:`point`'s generated code itself: the same values, but an arithmetic failure
+        raises as it is, undiagnosed (for callers that repeat the point with :meth:`point`
+        to report it)."""
+        return self._point
+
     def point(self, t: float, y: Sequence[float], ext: Sequence[float]) -> list[float]:
         """Values of the outputs at one point: ``y`` the values of :attr:`arguments` (Python
         floats, see :meth:`select`), ``ext`` those of :attr:`externals`.

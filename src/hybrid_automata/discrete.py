@@ -3,6 +3,7 @@ target invariant), spent surfaces, and the run's typed stops (see docs/semantics
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import Any
 
@@ -60,6 +61,9 @@ class DiscretePhase:
         self.spent: set[str] = set()
         self._slots: dict[str, SlotValues] = {}
         self._views: dict[str, tuple[tuple[float, bytes, frozenset[str]], PointView]] = {}
+        #: Robustness trees of conditions that do not depend on the point, by (id of the
+        #: location's SlotValues, id of the condition) (see hybrid_automata.segment_events).
+        self.robustness: dict[tuple[int, int], Any] = {}
 
     def view(
         self, loc: CompiledLocation, t: float, y: FloatArray, spent: set[str] | None = None
@@ -107,7 +111,7 @@ class DiscretePhase:
             raise RunStop(
                 "non_finite", t, f"edge {idx} ({edge.source} -> {edge.target}): reset is undefined: {exc}"
             ) from None
-        if not np.isfinite(y_new).all():
+        if not math.isfinite(y_new.dot(y_new)) and not np.isfinite(y_new).all():  # dot: cheap, may overflow
             raise RunStop(
                 "non_finite", t, f"edge {idx} ({edge.source} -> {edge.target}): reset gave a non-finite state"
             )

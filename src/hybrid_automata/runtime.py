@@ -313,6 +313,7 @@ class CompiledAutomaton:
         self._expr_fns: dict[sympy.Expr, CompiledExpression] = {}
         self.locations: LazyLocations = LazyLocations(self, {loc.name: loc for loc in automaton.locations})
         self._resets: dict[int, tuple[tuple[int, ...], VectorFunction]] = {}
+        self._reset_kernels: dict[int, Callable[[float, FloatArray], FloatArray] | None] = {}
 
     def atom_fn(self, atom: Atom) -> CompiledExpression:
         """The compiled signed function of ``atom`` (shared by equal signed functions)."""
@@ -333,12 +334,29 @@ class CompiledAutomaton:
                     f"edge {edge_index}: plug-in reset returned shape {out.shape}, expected {y.shape}"
                 )
             return out
+        if edge_index not in self._reset_kernels:
+            self._reset_kernels[edge_index] = _reset_kernel(*self._reset_function(edge_index))
+        fast = self._reset_kernels[edge_index]
+        if fast is not None:
+            try:
+                return fast(float(t), y)
+            except (ArithmeticError, ValueError, TypeError):
+                pass  # the full evaluation below reports it
+        indices, fn = self._reset_function(edge_index)
+        new = np.array(y, dtype=float)
+        if indices:
+            new[list(indices)] = self.locations[edge.source].functions.evaluate(fn, float(t), y)
+        return new
+
+    def _reset_function(self, edge_index: int) -> tuple[tuple[int, ...], VectorFunction]:
+        """The assigned variables' indices and their compiled expressions (built once)."""
         compiled = self._resets.get(edge_index)
-        source = self.locations[edge.source]
         if compiled is None:
+            edge = self.automaton.edges[edge_index]
+            assert not isinstance(edge.reset, CallableReset)
             compiled = self._resets[edge_index] = (
                 tuple(self.var_index[v] for v in edge.reset),
-                source.functions.vector(
+                self.locations[edge.source].functions.vector(
                     [
                         Output(f"reset of {v!r}", e.text, e.substitute(self.automaton.parameters))
                         for v, e in edge.reset.items()
@@ -346,11 +364,7 @@ class CompiledAutomaton:
                     f"edge {edge_index} ({edge.source} -> {edge.target})",
                 ),
             )
-        indices, fn = compiled
-        new = np.array(y, dtype=float)
-        if indices:
-            new[list(indices)] = source.functions.evaluate(fn, float(t), y)
-        return new
+        return compiled
 
     def holds(self, location: str, cond: Condition, t: float, y: FloatArray, tol: float = 0.0) -> bool:
         """Whether ``cond`` holds at ``(t, y)`` in ``location`` (boundary widened by ``tol``).
@@ -376,4 +390,23 @@ def _input_from_expression(ce: CompiledExpression) -> Callable[[float], float]:
 
     return value
 
+
+def _reset_kernel(
+    indices: tuple[int, ...], fn: VectorFunction
+) -> Callable[[float, FloatArray], FloatArray] | None:
+    """A reset's assignments as one bare function of ``(t, y)`` (its generated code called
+    directly; arithmetic errors raise as they are), or ``None`` when they read externals."""
+    if fn.externals:
+        return None
+    point, select, targets = fn.raw_point, fn.argument_index, list(indices)
+    every = fn.uses_all_variables
+
+    def reset(t: float, y: FloatArray) -> FloatArray:
+        new = np.array(y, dtype=float)
+        values = point(t, y.tolist() if every else y[select].tolist(), ())
+        for i, v in zip(targets, values, strict=True):
+            new[i] = v
+        return new
+
+    return reset
 

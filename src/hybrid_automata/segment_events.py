@@ -28,8 +28,20 @@ def _condition_band(cond: Condition, view: PointView) -> float:
     return max((view.band(a) for a in condition_atoms(cond)), default=view.event_tol)
 
 
+def _robustness(phase: DiscretePhase, cond: Condition, slots: SlotValues, view: PointView) -> Robustness:
+    """``build_robustness(cond, slots, view)``, kept per location and condition when
+    ``cond`` has no ``==``/``!=`` atom: its tree then does not depend on the point."""
+    key = (id(slots), id(cond))
+    rob = phase.robustness.get(key)
+    if rob is None:
+        rob = build_robustness(cond, slots, view)
+        if all(a.kind in ("ge", "gt") for a in condition_atoms(cond)):
+            phase.robustness[key] = rob
+    return rob
+
+
 def _scalar(rob: Robustness, slots: SlotValues) -> Scalar:
-    rho, at = rob.compiled, slots.at
+    rho, at = rob.compiled, slots.point_function()
 
     def g(t: float, y: FloatArray) -> float:
         return rho(at(t, y))
@@ -66,7 +78,7 @@ def _guarded(rob: Robustness, slots: SlotValues, term: Scalar) -> Scalar:
     """``min(rho_guard, term)``; while the guard is false the minimum has the guard's sign,
     so the (possibly costly) target term is evaluated only where the guard holds."""
 
-    constant, rho, at = rob.constant, rob.compiled, slots.at
+    constant, rho, at = rob.constant, rob.compiled, slots.point_function()
     if constant is not None:
 
         def constant_guard(t: float, y: FloatArray) -> float:
@@ -119,7 +131,7 @@ def target_term(phase: DiscretePhase, idx: int, t: float, y: FloatArray) -> tupl
     if clearly:
         return None
     tslots = phase.slots(target)
-    trob = build_robustness(target.invariant, tslots, tview)
+    trob = _robustness(phase, target.invariant, tslots, tview)
     if trob.constant is not None:
         return None
 
@@ -160,7 +172,7 @@ def segment_events(
     for idx, edge in loc.edges:
         if phase.is_forced(edge):
             continue  # decided where the invariant ends, whose event is below
-        rob = build_robustness(edge.guard, slots, view)
+        rob = _robustness(phase, edge.guard, slots, view)
         band = _condition_band(edge.guard, view)
         add_surfaces(rob, "surface", band)
         term = target_term(phase, idx, t, y) if phase.opt.target_invariant == "check" else None
@@ -182,7 +194,7 @@ def segment_events(
             ev.negative_only = True
         ev.slots, ev.decided_by = slots, rob
         events.append(ev)
-    rob = build_robustness(loc.invariant, slots, view)
+    rob = _robustness(phase, loc.invariant, slots, view)
     band = _condition_band(loc.invariant, view)
     add_surfaces(rob, "invariant", band)
     if rob.constant is None:

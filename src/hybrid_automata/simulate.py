@@ -51,6 +51,7 @@ from .options import SOLVE_IVP_METHODS, SimulationOptions
 from .recording import TrajectoryRecorder
 from .runtime import CompiledAutomaton, CompiledLocation
 from .segment_events import TIME_RESOLUTION, segment_events
+from .solver_restart import SolverPool
 from .stepping import integrate_flow
 from .trajectory import Jump, Segment, Termination, Trajectory
 from .zeno import zeno_burst, zeno_limit
@@ -65,6 +66,9 @@ _CHUNK_STEPS = 2000
 
 #: ``progress(t)`` is also called every this many flow evaluations (long segments).
 _PROGRESS_EVERY = 512
+
+#: What a flow may raise that ends the run as a ``solver_failure``.
+_FLOW_ERRORS = (HybridAutomatonError, np.linalg.LinAlgError, ArithmeticError, ValueError, TypeError)
 
 
 
@@ -112,6 +116,7 @@ class _Runner:
         self._memo_y = b""
         self._memo_dy = np.empty(0)
         self._n_rhs = 0
+        self._solvers = SolverPool()
 
     def _rhs(self, loc: CompiledLocation, t: float, y: FloatArray) -> FloatArray:
         """The flow of ``loc`` at ``(t, y)``, counted, with typed failures. The last point is
@@ -125,15 +130,33 @@ class _Runner:
         return dy
 
     def _solver_rhs(self, loc: CompiledLocation) -> Callable[[float, FloatArray], FloatArray]:
-        """:meth:`_rhs` for the solver's calls: the remembered point is looked at where the
-        time matches (the first call is at the segment's start), but the solver's other
-        points are not remembered (it never asks twice, and a slope at the stop is taken at
-        the root, not at a step)."""
+        """:meth:`_flow` for the solver's calls, written out in one function: the remembered
+        point is looked at where the time matches (the first call is at the segment's start),
+        but the solver's other points are not remembered (it never asks twice, and a slope at
+        the stop is taken at the root, not at a step)."""
+        kernel = loc.flow_kernel
+        if self.progress is not None:
+
+            def reporting(t: float, y: FloatArray) -> FloatArray:
+                if t == self._memo_t:  # (rare: the remembered point's full test is _rhs's)
+                    return self._rhs(loc, t, y)
+                return self._flow(loc, t, y)
+
+            return reporting
 
         def fun(t: float, y: FloatArray) -> FloatArray:
-            if t == self._memo_t:  # (rare: the remembered point's full test is _rhs's)
+            if t == self._memo_t:
                 return self._rhs(loc, t, y)
-            return self._flow(loc, t, y)
+            self._n_rhs += 1
+            try:
+                dy = kernel(t, y)
+            except RunStop:
+                raise
+            except _FLOW_ERRORS as exc:
+                raise self._flow_failure(loc, t, exc) from None
+            if dy.shape != y.shape or not math.isfinite(dy.dot(dy)):  # dot: cheap, may overflow
+                self._check_flow(loc, t, y, dy)
+            return dy
 
         return fun
 
@@ -147,28 +170,36 @@ class _Runner:
             dy = loc.flow_kernel(t, y)
         except RunStop:
             raise
-        except HybridAutomatonError as exc:
+        except _FLOW_ERRORS as exc:
+            raise self._flow_failure(loc, t, exc) from None
+        if dy.shape != y.shape or not math.isfinite(dy.dot(dy)):  # dot: cheap, may overflow
+            self._check_flow(loc, t, y, dy)
+        return dy
+
+    @staticmethod
+    def _flow_failure(loc: CompiledLocation, t: float, exc: Exception) -> RunStop:
+        """The typed stop for a flow that raised ``exc`` at ``t``."""
+        if isinstance(exc, HybridAutomatonError):
             prefix = f"location {loc.name!r}: "
             msg = str(exc) if str(exc).startswith(prefix) else prefix + str(exc)
-            raise RunStop("solver_failure", t, msg) from None
-        except (np.linalg.LinAlgError, ArithmeticError, ValueError, TypeError) as exc:
-            raise RunStop(
-                "solver_failure", t, f"location {loc.name!r}: flow failed at t={t:.12g}: {exc}"
-            ) from None
+            return RunStop("solver_failure", t, msg)
+        return RunStop("solver_failure", t, f"location {loc.name!r}: flow failed at t={t:.12g}: {exc}")
+
+    def _check_flow(self, loc: CompiledLocation, t: float, y: FloatArray, dy: FloatArray) -> None:
+        """Raise the typed stop for a derivative of the wrong shape or not finite."""
         if dy.shape != y.shape:
             raise RunStop(
                 "solver_failure",
                 t,
                 f"location {loc.name!r}: flow returned shape {dy.shape}, expected {y.shape}",
             )
-        if not math.isfinite(dy.dot(dy)) and not np.isfinite(dy).all():  # dot: cheap, may overflow
+        if not np.isfinite(dy).all():
             bad = [v for v, d in zip(self.m.variables, dy, strict=True) if not math.isfinite(d)]
             raise RunStop(
                 "non_finite",
                 t,
                 f"location {loc.name!r}: derivative of {', '.join(bad)} is not finite at t={t:.12g}",
             )
-        return dy
 
     def _zeno(self) -> str | None:
         return zeno_burst(self.jumps, self.opt)
@@ -209,6 +240,7 @@ class _Runner:
                 max_step=max_step,
                 first_step=self.opt.first_step,
                 float_fun=True,
+                pool=self._solvers,
             )
             if sol.status == -1:
                 self.recorder.append(j, loc.name, sol.t, sol.y.T, sol.sol)

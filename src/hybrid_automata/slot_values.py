@@ -86,6 +86,7 @@ class SlotValues:
         self._step_key: Any = None  # the solver step _step_rows is for
         self._step_rows: list[list[float]] = []  # C Q of that step, per slot column
         self._step_e: list[float] = []
+        self._point_fn: Callable[[float, np.ndarray], list[float]] | None = None
 
     def _tangent(self, t: float) -> np.ndarray | None:
         if not self.following:
@@ -201,13 +202,63 @@ class SlotValues:
         psi = self._rest(t, y, raw)
         self._last_t, self._last_y, self._last, self._last_raw = t, key, psi, raw
         if psi is not raw:
-            if len(self._recent) >= _RECENT:
-                del self._recent[next(iter(self._recent))]
-            self._recent[(t, key)] = psi
+            self._remember(t, key, psi)
+
+    def _remember(self, t: float, key: bytes, psi: list[float]) -> None:
+        if len(self._recent) >= _RECENT:
+            del self._recent[next(iter(self._recent))]
+        self._recent[(t, key)] = psi
 
     def at(self, t: float, y: np.ndarray) -> list[float]:
         self._compute(t, y)
         return self._last
+
+    def point_function(self) -> Callable[[float, np.ndarray], list[float]]:
+        """:meth:`at` as one bare function (for the event functions, called at every solver
+        step and root-finding iteration): the atoms' generated code called directly and the
+        resting test written out, ``_rest`` entered only where some atom is within reach of
+        its band. The same values and the same memo; a point where the atoms cannot be
+        evaluated (or give ``nan``) is handed to :meth:`at`, which reports it."""
+        if self._point_fn is None:
+            self._point_fn = self._build_point_function()
+        return self._point_fn
+
+    def _build_point_function(self) -> Callable[[float, np.ndarray], list[float]]:
+        kernel = self._loc.functions.atoms_kernel
+        if kernel is None:
+            return self.at
+        near_test = " or ".join(f"abs(raw[{int(i)}]) <= near[{int(i)}]" for i in self._resting_rows)
+        source = "\n".join(
+            [
+                "def at(t, y):",
+                "    key = y.tobytes()",
+                "    if t == sv._last_t and key == sv._last_y:",
+                "        return sv._last",
+                "    try:",
+                "        vals = kernel(t, y)",
+                "    except errors:",
+                "        return slow(t, y)",
+                "    total = sum(vals)",
+                "    if total != total:",  # a nan (or inf - inf): at() finds out which
+                "        return slow(t, y)",
+                "    raw = vals" if self._same_order else "    raw = [vals[c] for c in columns]",
+                f"    if {near_test or 'False'}:",
+                "        psi = rest(t, y, raw)",
+                "        if psi is not raw:",
+                "            remember(t, key, psi)",
+                "    else:",
+                "        psi = raw",
+                "    sv._last_t, sv._last_y, sv._last, sv._last_raw = t, key, psi, raw",
+                "    return psi",
+            ]
+        )
+        namespace: dict[str, Any] = {
+            "sv": self, "kernel": kernel, "slow": self.at, "rest": self._rest, "remember": self._remember,
+            "near": self._near, "columns": self._columns, "errors": (ArithmeticError, ValueError, TypeError),
+        }
+        exec(compile(source, f"<slot values of {self._loc.name}>", "exec"), namespace)
+        fn: Callable[[float, np.ndarray], list[float]] = namespace["at"]
+        return fn
 
     def off_solution(self, t: float, y: np.ndarray) -> list[float]:
         """:meth:`at` at a point that is not on the computed solution (an edge's reset state,

@@ -27,6 +27,7 @@ import scipy.integrate
 import scipy.optimize
 
 from .model import FloatArray
+from .solver_restart import SolverPool
 
 __all__ = [
     "SOLVERS",
@@ -155,20 +156,28 @@ def integrate_flow(
     max_step: float,
     first_step: float | None = None,
     float_fun: bool = False,
+    pool: SolverPool | None = None,
 ) -> FlowResult:
     """Integrate ``fun`` from ``(t0, y0)`` until ``t_bound`` or the first terminal event.
 
     ``events`` are callables ``g(t, y)`` with a ``direction`` attribute (as for
     ``solve_ivp``; all are terminal). Exceptions raised by ``fun`` or the events propagate.
     With ``float_fun`` (``fun`` returns a float array of ``y``'s shape), the explicit RK
-    solvers' steps call ``fun`` itself, without SciPy's conversion and counting wrappers.
+    solvers' steps call ``fun`` itself, without SciPy's conversion and counting wrappers, and
+    with a ``pool`` their solvers are restarted rather than constructed
+    (:class:`~hybrid_automata.solver_restart.SolverPool`).
     """
     kwargs: dict[str, Any] = {"rtol": rtol, "atol": atol, "max_step": max_step}
     if first_step is not None:
         kwargs["first_step"] = first_step
-    solver = SOLVERS[method](fun, t0, y0, t_bound, **kwargs)
     if float_fun and method in _EXPLICIT:
-        solver.fun = fun  # the wrappers' work is done: float arrays, evaluations counted by fun
+        if pool is not None:
+            solver = pool.start(method, fun, t0, y0, t_bound, kwargs)
+        else:
+            solver = SOLVERS[method](fun, t0, y0, t_bound, **kwargs)
+            solver.fun = fun  # the wrappers' work is done: float arrays, evaluations counted by fun
+    else:
+        solver = SOLVERS[method](fun, t0, y0, t_bound, **kwargs)
     directions = [float(getattr(ev, "direction", 0.0)) for ev in events]
     g = [float(ev(t0, y0)) for ev in events]
     ts: list[float] = [t0]
