@@ -266,7 +266,7 @@ class SlotValues:
         along the solution's tangent at ``t``. Not remembered (the memo holds solution
         points)."""
         if not self.following:
-            return self.at(t, y)
+            return self.point_function()(t, y)
         self.following = False
         try:
             return self._rest(t, y, self._values(t, y))

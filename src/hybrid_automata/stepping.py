@@ -290,13 +290,40 @@ def point_evaluator(interp: Any) -> Callable[[float], FloatArray]:
         return interp
     Q, h, t_old, y_old = interp.Q, interp.h, interp.t_old, interp.y_old
     k = Q.shape[1]
+    dot = Q.dot
+    # y = h Q p + y_old with p = [x, x^2, ...] by successive products (numpy's cumprod), as
+    # SciPy computes it; the product by h in place is the same multiplication.
+    if k == 4:  # RK45
+
+        def at4(t: float) -> FloatArray:
+            x = (t - t_old) / h
+            x2 = x * x
+            x3 = x2 * x
+            y: FloatArray = dot((x, x2, x3, x3 * x))
+            y *= h
+            y += y_old
+            return y
+
+        return at4
+    if k == 3:  # RK23
+
+        def at3(t: float) -> FloatArray:
+            x = (t - t_old) / h
+            x2 = x * x
+            y: FloatArray = dot((x, x2, x2 * x))
+            y *= h
+            y += y_old
+            return y
+
+        return at3
 
     def at(t: float) -> FloatArray:
         x = (t - t_old) / h
         p = [x] * k
         for i in range(1, k):
             p[i] = p[i - 1] * x
-        y: FloatArray = h * np.dot(Q, np.array(p))
+        y: FloatArray = dot(p)
+        y *= h
         y += y_old
         return y
 

@@ -105,3 +105,45 @@ def test_the_slope_in_a_solver_step_is_the_tangents() -> None:
         stepping._CONTEXT.interpolant = None
         slots.following = False  # type: ignore[attr-defined]
     assert slots._slope_in_step(float(interp.t_min), 0) is None  # type: ignore[attr-defined]
+
+
+def _slots_of_a_division() -> tuple[object, object]:
+    """Atoms ``x >= 0`` (resting-aware), ``1/(x - 2) > -5`` (undefined at ``x = 2``) and
+    ``v <= 3`` of one location."""
+    loc = L("a", {"x": "v", "v": 0}, "x >= 0 and 1/(x - 2) > -5")
+    edge = E("a", "a", guard="v <= 3", reset={"v": 0})
+    m = HybridAutomaton("div", ("x", "v"), (loc,), (edge,), "a", {"x": 1.0, "v": 1.0})
+    runner = _Runner(m, SimulationOptions(t_end=1.0), None)
+    return runner.discrete.slots(runner.ca.locations["a"]), runner
+
+
+@pytest.mark.parametrize("following", [False, True])
+def test_the_point_function_is_at(following: bool) -> None:
+    """Far from every boundary, within reach of a band, resting on it, at the memo's point
+    again: the bare point function and ``at`` (each on its own slots) give the same lists."""
+    fast, _ = _slots_of_a_division()
+    slow, _ = _slots_of_a_division()
+    at = fast.point_function()  # type: ignore[attr-defined]
+    points = [(0.1, [1.0, 1.0]), (0.2, [1e-12, 1.0]), (0.3, [0.0, 0.0]), (0.3, [0.0, 0.0]), (0.4, [5.0, 3.0])]
+    for sv in (fast, slow):
+        sv.following, sv.trajectory = following, _moving_solution() if following else None  # type: ignore[attr-defined]
+    for t, y in points:
+        state = np.array(y)
+        assert at(t, state) == slow.at(t, state)  # type: ignore[attr-defined]
+        assert fast.raw(t, state) == slow.raw(t, state)  # type: ignore[attr-defined]
+    if not following:  # at rest on x = 0 (the flow does not move it): psi is not the raw value there
+        rest = np.array([0.0, 0.0])
+        assert any(a != b for a, b in zip(at(0.3, rest), fast.raw(0.3, rest), strict=True))  # type: ignore[attr-defined]
+
+
+def test_the_point_function_reports_an_undefined_atom_as_at_does() -> None:
+    from hybrid_automata.boundary import BoundaryError
+
+    fast, _ = _slots_of_a_division()
+    slow, _ = _slots_of_a_division()
+    state = np.array([2.0, 1.0])
+    with pytest.raises(BoundaryError) as by_at:
+        slow.at(0.5, state)  # type: ignore[attr-defined]
+    with pytest.raises(BoundaryError) as by_point:
+        fast.point_function()(0.5, state)  # type: ignore[attr-defined]
+    assert str(by_point.value) == str(by_at.value) and "1/(x - 2)" in str(by_at.value)

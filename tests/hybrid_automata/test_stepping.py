@@ -129,3 +129,14 @@ def test_each_thread_sees_only_its_own_step() -> None:
     for th in threads:
         th.join()
     assert checks == {"a": [True], "b": [True]}
+
+
+@pytest.mark.parametrize("method", ["RK23", "RK45", "DOP853"])
+def test_the_point_evaluator_gives_the_interpolants_bits(method: str) -> None:
+    from hybrid_automata.stepping import point_evaluator
+
+    got = _flow(_oscillator, 5.0, method, max_step=0.7)
+    for interp in got.sol.interpolants:
+        at = point_evaluator(interp)
+        for t in np.linspace(interp.t_min, interp.t_max, 17):
+            assert at(float(t)).tolist() == interp(float(t)).tolist()
