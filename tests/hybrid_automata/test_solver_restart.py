@@ -42,7 +42,9 @@ def _segments(method: str, pool: SolverPool | None, first_step: float | None = N
 
 @pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("first_step", [None, 1e-3])
-def test_restarted_solvers_take_the_constructed_steps_to_the_bit(method: str, first_step: float | None) -> None:
+def test_restarted_solvers_take_the_constructed_steps_to_the_bit(
+    method: str, first_step: float | None
+) -> None:
     pool = SolverPool()
     assert _segments(method, pool, first_step) == _segments(method, None, first_step)
     assert solver_restart._CHECKED[method] is True
