@@ -279,7 +279,42 @@ def _earliest_root(
 
 def _root(event: Any, interp: Any, t_old: float, t: float) -> float:
     at = point_evaluator(interp)
-    return float(scipy.optimize.brentq(lambda tt: event(tt, at(tt)), t_old, t, xtol=4 * _EPS, rtol=4 * _EPS))
+
+    def g(tt: float) -> float:
+        value = event(tt, at(tt))
+        if value != value:  # what brentq's own wrapper checks (its np.isnan costs a microsecond)
+            raise ValueError(f"The function value at x={tt:f} is NaN; solver cannot continue.")
+        return value
+
+    if _BRENTQ is None:  # pragma: no cover - another SciPy layout
+        return float(scipy.optimize.brentq(g, t_old, t, xtol=4 * _EPS, rtol=4 * _EPS))
+    return float(_BRENTQ(g, t_old, t, 4 * _EPS, 4 * _EPS, _BRENTQ_MAXITER, (), False, True))
+
+
+def _compiled_brentq() -> Callable[..., float] | None:
+    """SciPy's compiled Brent iteration, the one ``scipy.optimize.brentq`` calls after
+    checking its arguments and wrapping ``f`` (a per-call cost several times that of the
+    iteration's own ten evaluations here), or ``None`` when this SciPy has none or it does
+    not give ``brentq``'s root on a test function."""
+    try:
+        from scipy.optimize import _zeros
+
+        def f(x: float) -> float:
+            return x * x - 2.0
+
+        fn: Callable[..., float] = _zeros._brentq
+        ok = fn(f, 0.0, 2.0, 4 * _EPS, 4 * _EPS, _BRENTQ_MAXITER, (), False, True) == scipy.optimize.brentq(
+            f, 0.0, 2.0, xtol=4 * _EPS, rtol=4 * _EPS
+        )
+    except Exception:  # pragma: no cover - another SciPy layout
+        return None
+    return fn if ok else None
+
+
+#: ``scipy.optimize.brentq``'s default iteration limit.
+_BRENTQ_MAXITER = 100
+
+_BRENTQ = _compiled_brentq()
 
 
 def point_evaluator(interp: Any) -> Callable[[float], FloatArray]:

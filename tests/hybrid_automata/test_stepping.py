@@ -140,3 +140,12 @@ def test_the_point_evaluator_gives_the_interpolants_bits(method: str) -> None:
         at = point_evaluator(interp)
         for t in np.linspace(interp.t_min, interp.t_max, 17):
             assert at(float(t)).tolist() == interp(float(t)).tolist()
+
+
+def test_an_event_that_turns_nan_inside_its_bracket_is_an_error_as_with_brentq() -> None:
+    def g(t: float, y: np.ndarray) -> float:
+        return float(y[0] - 0.3) if abs(y[0] - 0.3) > 1e-6 else float("nan")  # nan at the root
+
+    g.direction = 0.0  # type: ignore[attr-defined]
+    with pytest.raises(ValueError, match="NaN"):
+        _flow(_oscillator, 20.0, "RK45", events=[g], max_step=5.0)
