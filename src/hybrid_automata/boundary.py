@@ -138,6 +138,7 @@ class PointView:
         tangent: FloatArray | None = None,
     ) -> None:
         self.loc = loc
+        self._fns = loc.functions
         self.t = t
         self.y = y
         self.scope = Scope(loc, t, y)
@@ -156,7 +157,7 @@ class PointView:
 
     # -- raw quantities -------------------------------------------------------------------
     def _slot(self, atom: Atom) -> int | None:
-        fns = self.loc.functions
+        fns = self._fns
         slot = fns._slot_by_id.get(id(atom))
         return slot if slot is not None else fns.find_slot(atom)
 
@@ -169,7 +170,7 @@ class PointView:
                 slot = self._slot(atom)
                 if slot is not None:  # the location's atoms: one row for all of them
                     if self._row is None:
-                        self._row = list(self.loc.functions.atom_list(self.t, self.y))
+                        self._row = self._fns.atom_list(self.t, self.y)  # (read only)
                     s = float(self._row[slot])
                 else:
                     s = float(self.loc.atom_value(atom, self.t, self.y, self.scope))
@@ -193,7 +194,7 @@ class PointView:
         if b is None:
             slot = self._slot(atom)
             if slot is not None and self._scale_row is None:
-                self._scale_row = self.loc.functions.scale_list(self.t, self.y) or []
+                self._scale_row = self._fns.scale_list(self.t, self.y) or []
             if slot is not None and self._scale_row:
                 scale = self._scale_row[slot]
             else:
@@ -221,10 +222,10 @@ class PointView:
             dy = self.flow()
             h = probe_step(self.t)
             slot = self._slot(atom)
-            mask = self.loc.functions.affine_mask if slot is not None else None
+            mask = self._fns.affine_mask if slot is not None else None
             if slot is not None and mask is not None and mask[slot]:  # the difference in closed form
                 if self._exact_row is None:  # all atoms in one product
-                    self._exact_row = self.loc.functions.affine_slopes(dy)
+                    self._exact_row = self._fns.affine_slopes(dy)
                 d = self._exact_row[slot]
                 self._slope[key] = d if math.isfinite(d) else 0.0
                 return self._slope[key]

@@ -75,6 +75,12 @@ class TrajectoryRecorder:
         if self.segments and self.segments[-1].j == j:
             prev = self.segments[-1]
             was_point = len(prev.ts) == 1
+            if was_point and ts[0] == prev.ts[0] and (ys[0] == prev.ys[0]).all():
+                # a flow piece from the segment's start point (after a jump): it replaces it
+                prev.ts, prev.ys = ts, ys
+                prev.dense = None if dense is None else PiecewiseDense(prev.t_end, dense)
+                prev.t_end = float(ts[-1])
+                return
             if record == "jumps":
                 prev.ts = np.array([prev.ts[0], ts[-1]])
                 prev.ys = np.vstack([prev.ys[0], ys[-1]])
