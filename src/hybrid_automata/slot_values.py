@@ -4,6 +4,7 @@ event functions of :mod:`hybrid_automata.events`)."""
 from __future__ import annotations
 
 import math
+import types
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -256,7 +257,12 @@ class SlotValues:
             "sv": self, "kernel": kernel, "slow": self.at, "rest": self._rest, "remember": self._remember,
             "near": self._near, "columns": self._columns, "errors": (ArithmeticError, ValueError, TypeError),
         }
-        exec(compile(source, f"<slot values of {self._loc.name}>", "exec"), namespace)
+        code = _POINT_CODE.get(source)
+        if code is None:
+            if len(_POINT_CODE) >= 1024:
+                _POINT_CODE.clear()
+            code = _POINT_CODE[source] = compile(source, "<slot values>", "exec")
+        exec(code, namespace)
         fn: Callable[[float, np.ndarray], list[float]] = namespace["at"]
         return fn
 
@@ -425,3 +431,7 @@ _RECENT = 8
 
 #: An atom's band is recomputed when ``|s|`` is within this many of its last band.
 _NEAR = 100.0
+
+#: Compiled point functions by their source (it holds slot indices only: runs and models
+#: with the same slots share it).
+_POINT_CODE: dict[str, types.CodeType] = {}

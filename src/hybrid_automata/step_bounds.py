@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, cast
 
 from .affine_steps import UNKNOWN, NearSlot, SlotSpan, pieces, slot_polys, split
 from .events import Robustness, SegmentEvent, SlotValues
@@ -152,6 +152,9 @@ def _step_decided(
     if found is None:
         return False
     polys, margin, end = found
+    if not any(type(p) is NearSlot for p in polys):  # (the usual step: no halving can help)
+        flat = cast(list[SlotSpan], polys)
+        return all(_decided(ev, flat, end, margin, last) for ev in events)
     levels = [pieces(polys, h)]
     for ev in events:
         assert ev.decided_by is not None
@@ -159,13 +162,7 @@ def _step_decided(
         depth = 0
         while True:
             spans = [p[node[1]] if node[0] == "slot" else tree_span(node, p) for p in levels[depth]]
-            if ev.negative_only:
-                ok = _guard_negative(spans, ev.decided_by, end, margin)
-            elif last:
-                ok = all(p.lo > 0 for p in spans) or all(p.hi < 0 for p in spans)
-            else:
-                ok = _changes_at_most_once(spans)
-            if ok:
+            if _spans_decide(ev, spans, end, margin, last):
                 break
             if depth == DEPTH or not any(isinstance(p, NearSlot) for p in polys):
                 return False
@@ -174,3 +171,27 @@ def _step_decided(
                 polys = split(polys)
                 levels.append(pieces(polys, h))
     return True
+
+
+def _spans_decide(
+    ev: SegmentEvent, spans: Sequence[SlotSpan], end: Sequence[float], margin: float, last: bool
+) -> bool:
+    """Whether the event's spans on consecutive pieces of a step decide it (see
+    :func:`_step_decided`)."""
+    assert ev.decided_by is not None
+    if ev.negative_only:
+        return _guard_negative(spans, ev.decided_by, end, margin)
+    if last:
+        return all(p.lo > 0 for p in spans) or all(p.hi < 0 for p in spans)
+    return _changes_at_most_once(spans)
+
+
+def _decided(
+    ev: SegmentEvent, polys: list[SlotSpan], end: Sequence[float], margin: float, last: bool
+) -> bool:
+    """:func:`_spans_decide` on a step taken whole, all of whose slots have spans."""
+    assert ev.decided_by is not None
+    node = ev.decided_by.node
+    span = polys[node[1]] if node[0] == "slot" else tree_span(node, polys)
+    return _spans_decide(ev, (span,), end, margin, last)
+
