@@ -6,7 +6,9 @@ the same sign-change test (``find_active_events``) and the same root finder (Bre
 on the step's dense output, ``xtol = rtol = 4 eps``), so event times agree with
 ``solve_ivp`` to the last bit. What it adds:
 
-* the per-call overhead of ``solve_ivp`` (argument checks, result assembly) is gone;
+* the per-call overhead of ``solve_ivp`` (argument checks, result assembly) is gone, and so
+  is that of ``brentq`` (its argument checks and ``nan`` wrapper: the compiled iteration it
+  calls is called directly, with the same ``nan`` test);
 * while the solver is inside a step, :func:`current_tangent` gives the derivative of the
   step's interpolant, ``dy/dt`` along the computed solution, without evaluating the flow:
   the event functions use it to tell a resting atom from a moving one (see
