@@ -81,7 +81,8 @@ def main() -> None:
                 new = run(new_src, key)
                 ratios.append(new / old)
             shown = " ".join(f"{r:.3f}" for r in ratios)
-            print(f"{system}: new / old per round {shown}; median {statistics.median(ratios):.3f}", flush=True)
+            median = statistics.median(ratios)
+            print(f"{system}: new / old per round {shown}; median {median:.3f}", flush=True)
 
 
 if __name__ == "__main__":
