@@ -242,7 +242,7 @@ class LocationFunctions:
             vals = [float(v) for v in fn.point(t, fn.select(y), ext)]
         except (EvaluationError, ArithmeticError, ValueError, TypeError):
             return None
-        if not all(math.isfinite(v) for v in vals):
+        if not math.isfinite(sum(vals)) and not all(math.isfinite(v) for v in vals):  # (sum: may overflow)
             return None
         self._scales_memo = (t, yb, vals)
         return vals
