@@ -10,7 +10,9 @@ with ``beta`` a bound of the atom's band on the step (:func:`slot_polys`):
   bounding how far it moves, keeps its sign and never rests;
 * an atom whose slope in ``x`` stays above ``h beta`` in size *moves*: it is strictly
   monotone and never rests, so its resting-aware value is ``s`` itself. First the crude
-  bound ``|a_1| - sum_(k >= 2) k |a_k| X^(k-1)``; else
+  bound: where the slope's linear part ``a_1 + 2 a_2 x`` has one sign at ``x = 0`` and
+  ``x = X``, its size is at least the smaller end's, less ``sum_(k >= 3) k |a_k| X^(k-1)``
+  for the rest; else
 * the polynomial's Bernstein coefficients bound its value and (their differences) its
   slope (:func:`near_span`); they can be halved by de Casteljau's algorithm
   (:func:`split`) for tighter bounds on half the interval. Where an atom may rest, resting
@@ -138,7 +140,8 @@ def _polys_function(structure: tuple[Any, ...], K: int) -> Callable[..., Any]:
             for k in range(K)
         ]
         end = " + ".join(f"a[{k}] * X{k + 1}" for k in range(K))
-        turn = " + ".join(f"{k + 1}.0 * abs(a[{k}]) * X{k}" for k in range(1, K)) or "0.0"
+        lin = "a[0] + 2.0 * a[1] * X1" if K > 1 else "a[0]"
+        rest = " + ".join(f"{k + 1}.0 * abs(a[{k}]) * X{k}" for k in range(2, K)) or "0.0"
         body += [
             f"    s0 = {s0}",
             f"    ts = {size or '0.0'}",
@@ -151,10 +154,15 @@ def _polys_function(structure: tuple[Any, ...], K: int) -> Callable[..., Any]:
             "    ends.append(s1)",
             "    if not isfinite(B + slack + s0): out.append(UNKNOWN)",
             "    elif abs(s0) > B + beta + slack: out.append(Span(s0 - B - slack, s0 + B + slack, 0))",
-            # the crude slope bound |a_1| - sum_(k >= 2) k |a_k| X^(k-1), written out
-            f"    elif abs(a[0]) - ({turn}) > h * beta + {2 * K} * slack / X:",
-            "        out.append(Span(min(s0, s1) - slack, max(s0, s1) + slack, 1 if a[0] > 0 else -1))",
-            f"    else: out.append(near(s0, a, X, beta, slack, kinds[{i}]))",
+            "    else:",
+            # the crude slope bound: the slope's linear part a_1 + 2 a_2 x keeps its sign on
+            # [0, X] when it has one sign at both ends, its size then at least the smaller
+            # end's; the rest is at most sum_(k >= 3) k |a_k| X^(k-1), written out
+            f"        lin = {lin}",
+            "        low = min(abs(a[0]), abs(lin)) if (a[0] > 0) == (lin > 0) else 0.0",
+            f"        if low - ({rest}) > h * beta + {2 * K} * slack / X:",
+            "            out.append(Span(min(s0, s1) - slack, max(s0, s1) + slack, 1 if a[0] > 0 else -1))",
+            f"        else: out.append(near(s0, a, X, beta, slack, kinds[{i}]))",
         ]
     head = [
         "def polys(h, t_old, X, Q, y_old, tol, values, kinds):",

@@ -49,3 +49,32 @@ def test_near_span_directions_and_resting_margins() -> None:
     assert ge.direction == gt.direction == 0
     assert ge.hi >= beta and ge.lo == -slack
     assert gt.lo <= -beta and gt.hi == slack
+
+
+def test_an_accelerating_atom_is_monotone_by_the_crude_slope_bound() -> None:
+    """The ball's last step before an impact: ``x`` falls faster and faster, so its slope's
+    linear part ``a_1 + 2 a_2 x`` grows in size. The crude bound must see it move (a span with
+    a direction, no Bernstein form), and the span must hold the polynomial's values."""
+    from types import SimpleNamespace
+
+    from hybrid_automata.simulate import SimulationOptions, _Runner
+
+    from .examples import bouncing_ball
+
+    runner = _Runner(bouncing_ball(), SimulationOptions(t_end=5.0), None)
+    slots = runner.discrete.slots(runner.ca.locations["fall"])
+    h, x0, v0, X = 0.1, 0.08735884861959974, -0.6266584785762226, 0.8407570718751697
+    Q = np.array([[v0, -4.905 * h, 0.0, 0.0], [-9.81, 0.0, 0.0, 0.0]])
+    step = SimpleNamespace(h=h, t_old=1.0, Q=Q, y_old=np.array([x0, v0]))
+    found = affine_steps.slot_polys(slots, step, X)
+    assert found is not None
+    polys, _, _ = found
+    for i, atom in enumerate(slots.atoms):
+        if atom.text in ("x >= 0", "x <= 0"):
+            span = polys[i]
+            assert isinstance(span, affine_steps.SlotSpan)
+            assert span.direction == (-1 if atom.text == "x >= 0" else 1)
+            sign = 1.0 if atom.text == "x >= 0" else -1.0
+            xs = np.linspace(0.0, X, 201)
+            values = sign * (x0 + h * (v0 * xs - 4.905 * h * xs**2))
+            assert span.lo <= values.min() and values.max() <= span.hi
