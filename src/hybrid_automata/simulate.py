@@ -117,6 +117,7 @@ class _Runner:
         self._memo_dy = np.empty(0)
         self._n_rhs = 0
         self._solvers = SolverPool()
+        self._checked: dict[str, Callable[[float, FloatArray], FloatArray]] = {}
 
     def _rhs(self, loc: CompiledLocation, t: float, y: FloatArray) -> FloatArray:
         """The flow of ``loc`` at ``(t, y)``, counted, with typed failures. The last point is
@@ -130,11 +131,10 @@ class _Runner:
         return dy
 
     def _solver_rhs(self, loc: CompiledLocation) -> Callable[[float, FloatArray], FloatArray]:
-        """:meth:`_flow` for the solver's calls, written out in one function: the remembered
-        point is looked at where the time matches (the first call is at the segment's start),
-        but the solver's other points are not remembered (it never asks twice, and a slope at
-        the stop is taken at the root, not at a step)."""
-        kernel = loc.flow_kernel
+        """:meth:`_flow` for the solver's calls: the remembered point is looked at where the
+        time matches (the first call is at the segment's start), but the solver's other
+        points are not remembered (it never asks twice, and a slope at the stop is taken at
+        the root, not at a step)."""
         if self.progress is not None:
 
             def reporting(t: float, y: FloatArray) -> FloatArray:
@@ -143,10 +143,30 @@ class _Runner:
                 return self._flow(loc, t, y)
 
             return reporting
+        checked = self._checked_flow(loc)
 
         def fun(t: float, y: FloatArray) -> FloatArray:
             if t == self._memo_t:
                 return self._rhs(loc, t, y)
+            return checked(t, y)
+
+        return fun
+
+    def _flow(self, loc: CompiledLocation, t: float, y: FloatArray) -> FloatArray:
+        """One counted evaluation of ``loc``'s flow, with typed failures."""
+        if self.progress is not None and (self._n_rhs + 1) % _PROGRESS_EVERY == 0 and t > self._progress_t:
+            self._progress_t = t
+            self.progress(t)
+        return self._checked_flow(loc)(t, y)
+
+    def _checked_flow(self, loc: CompiledLocation) -> Callable[[float, FloatArray], FloatArray]:
+        """``loc``'s flow kernel, counted, with typed failures (one function per location)."""
+        checked = self._checked.get(loc.name)
+        if checked is not None:
+            return checked
+        kernel = loc.flow_kernel
+
+        def counted(t: float, y: FloatArray) -> FloatArray:
             self._n_rhs += 1
             try:
                 dy = kernel(t, y)
@@ -158,23 +178,8 @@ class _Runner:
                 self._check_flow(loc, t, y, dy)
             return dy
 
-        return fun
-
-    def _flow(self, loc: CompiledLocation, t: float, y: FloatArray) -> FloatArray:
-        """One counted evaluation of ``loc``'s flow, with typed failures."""
-        self._n_rhs += 1
-        if self.progress is not None and self._n_rhs % _PROGRESS_EVERY == 0 and t > self._progress_t:
-            self._progress_t = t
-            self.progress(t)
-        try:
-            dy = loc.flow_kernel(t, y)
-        except RunStop:
-            raise
-        except _FLOW_ERRORS as exc:
-            raise self._flow_failure(loc, t, exc) from None
-        if dy.shape != y.shape or not math.isfinite(dy.dot(dy)):  # dot: cheap, may overflow
-            self._check_flow(loc, t, y, dy)
-        return dy
+        self._checked[loc.name] = counted
+        return counted
 
     @staticmethod
     def _flow_failure(loc: CompiledLocation, t: float, exc: Exception) -> RunStop:
