@@ -199,3 +199,18 @@ def test_bouncing_ball_style_resets_satisfy_their_target_invariant() -> None:
     tr = simulate(bouncing_ball(), t_end=3.0, rtol=1e-10, atol=1e-12)
     want = bouncing_ball_impacts(len(tr.jumps))
     np.testing.assert_allclose([jp.t for jp in tr.jumps], want, atol=1e-12)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="known gap: a segment that starts on the invariant's boundary rounded to the wrong "
+    "side (x = -3e-18, moving up) and whose first step spans the whole bounce sees the "
+    "invariant negative at both ends; the scan puts both crossings in its first sample "
+    "interval, the first one being the start (see the closing note of this stop)",
+)
+def test_a_first_step_longer_than_a_bounce_does_not_lose_the_floor() -> None:
+    from .examples import bouncing_ball
+
+    traj = simulate(bouncing_ball(), t_end=10.0, rtol=1e-10, atol=1e-12, first_step=0.5)
+    assert traj.termination.cause == "zeno"
+    assert min(float(s.ys[:, 0].min()) for s in traj.segments) > -1e-9
