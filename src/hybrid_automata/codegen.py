@@ -239,12 +239,28 @@ class VectorFunction:
             out = y[self._index].tolist()
         return out
 
-    @property
-    def raw_point(self) -> Callable[[float, Sequence[float], Sequence[float]], list[float]]:
-        """:meth:`point`'s generated code itself: the same values, but an arithmetic failure
-        raises as it is, undiagnosed (for callers that repeat the point with :meth:`point`
-        to report it)."""
-        return self._point
+    def state_kernel(self) -> Callable[[float, np.ndarray], list[float]] | None:
+        """The outputs at ``(t, y)``, ``y`` the whole state vector (a float array), as one bare
+        call of the generated code: the same values as :meth:`point` after :meth:`select`,
+        but an arithmetic failure raises as it is, undiagnosed (for callers that repeat the
+        point with :meth:`point` to report it). ``None`` when the outputs read externals."""
+        if self.externals:
+            return None
+        point = self._point
+        if self.uses_all_variables:
+
+            def every(t: float, y: np.ndarray) -> list[float]:
+                values: list[float] = point(t, y.tolist(), ())
+                return values
+
+            return every
+        index = self._index
+
+        def selected(t: float, y: np.ndarray) -> list[float]:
+            values: list[float] = point(t, y[index].tolist(), ())
+            return values
+
+        return selected
 
     def point(self, t: float, y: Sequence[float], ext: Sequence[float]) -> list[float]:
         """Values of the outputs at one point: ``y`` the values of :attr:`arguments` (Python

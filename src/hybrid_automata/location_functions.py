@@ -321,28 +321,11 @@ class LocationFunctions:
 
     @functools.cached_property
     def atoms_kernel(self) -> Callable[[float, FloatArray], list[float]] | None:
-        """The atom values at ``(t, y)`` (``y`` a float array) as one bare call of the
-        generated code: no memo, no ``nan`` test, arithmetic errors raised as they are (the
-        caller repeats the point with :meth:`atom_list` for the error it reports). ``None``
-        when the atoms read externals."""
-        fn = self.atoms_function
-        if fn.externals:
-            return None
-        point = fn.raw_point
-        if fn.uses_all_variables:
-
-            def kernel(t: float, y: FloatArray) -> list[float]:
-                values: list[float] = point(t, y.tolist(), ())
-                return values
-
-            return kernel
-        index = fn.argument_index
-
-        def selected(t: float, y: FloatArray) -> list[float]:
-            values: list[float] = point(t, y[index].tolist(), ())
-            return values
-
-        return selected
+        """The atom values at ``(t, y)`` as one bare call of the generated code
+        (:meth:`~hybrid_automata.codegen.VectorFunction.state_kernel`: no memo, no ``nan``
+        test, arithmetic errors raised as they are; the caller repeats the point with
+        :meth:`atom_list` for the error it reports), or ``None`` when the atoms read externals."""
+        return self.atoms_function.state_kernel()
 
     def atom_values(self, t: float, y: FloatArray) -> FloatArray:
         return np.array(self.atom_list(t, y), dtype=float)

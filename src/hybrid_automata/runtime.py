@@ -396,17 +396,15 @@ def _reset_kernel(
 ) -> Callable[[float, FloatArray], FloatArray] | None:
     """A reset's assignments as one bare function of ``(t, y)`` (its generated code called
     directly; arithmetic errors raise as they are), or ``None`` when they read externals."""
-    if fn.externals:
+    values_at = fn.state_kernel()
+    if values_at is None:
         return None
-    point, select, targets = fn.raw_point, fn.argument_index, list(indices)
-    every = fn.uses_all_variables
+    targets = list(indices)
 
     def reset(t: float, y: FloatArray) -> FloatArray:
         new = np.array(y, dtype=float)
-        values = point(t, y.tolist() if every else y[select].tolist(), ())
-        for i, v in zip(targets, values, strict=True):
+        for i, v in zip(targets, values_at(t, y), strict=True):
             new[i] = v
         return new
 
     return reset
-

@@ -34,6 +34,7 @@ simulations; it is there for comparison.
 
 from __future__ import annotations
 
+import functools
 import math
 import time as _time
 from collections.abc import Callable
@@ -135,20 +136,13 @@ class _Runner:
         time matches (the first call is at the segment's start), but the solver's other
         points are not remembered (it never asks twice, and a slope at the stop is taken at
         the root, not at a step)."""
-        if self.progress is not None:
-
-            def reporting(t: float, y: FloatArray) -> FloatArray:
-                if t == self._memo_t:  # (rare: the remembered point's full test is _rhs's)
-                    return self._rhs(loc, t, y)
-                return self._flow(loc, t, y)
-
-            return reporting
-        checked = self._checked_flow(loc)
+        # with a progress callback, every evaluation goes through _flow, which reports
+        flow = self._checked_flow(loc) if self.progress is None else functools.partial(self._flow, loc)
 
         def fun(t: float, y: FloatArray) -> FloatArray:
-            if t == self._memo_t:
+            if t == self._memo_t:  # (rare: the remembered point's full test is _rhs's)
                 return self._rhs(loc, t, y)
-            return checked(t, y)
+            return flow(t, y)
 
         return fun
 
