@@ -77,6 +77,12 @@ def first_hidden_crossing(
         changes = _sign_changes(g, ev.direction)
         if gaps is not None and len(changes):
             changes = np.setdiff1d(changes, gaps, assume_unique=True)
+        if grid[0] <= t0 and ev.direction and abs(g[0]) <= ev.band0 and g[0] * ev.direction >= 0:
+            root = _return_to_start_side(ev, sol, grid, g, gaps)
+            if root is not None and root < t_stop - 1e-12 * max(1.0, abs(t_stop)):
+                if best is None or root < best[0]:
+                    best = (root, ev)
+                continue
         for i in changes:
             lo, hi = float(grid[i]), float(grid[i + 1])
             if best is not None and lo >= best[0]:
@@ -90,6 +96,67 @@ def first_hidden_crossing(
                 best = (root, ev)
             break
     return best
+
+
+def _return_to_start_side(
+    ev: SegmentEvent, sol: Any, grid: np.ndarray, g: np.ndarray, gaps: np.ndarray | None
+) -> float | None:
+    """A crossing hidden next to the start, of an event that starts within its band on the
+    side it fires on (``g(t0) <= 0`` for an invariant, ``>= 0`` for an edge).
+
+    The segment began on the condition's boundary, rounded to the wrong side, and the
+    discrete phase let it start because the state moves off that boundary. A departure and
+    return inside one sample interval shows no sign change. It shows as a sample that has
+    clearly left the start value on the firing side (beyond ``g(t0)`` by the band) before
+    any sample on the other side. The crossing is located on that sample interval
+    ``[t_(j-1), t_j]``: on the event itself, from a point on the other side found by halving
+    towards ``t_(j-1)`` (where the excursion starts); failing that, where the event clearly
+    left its start value (the hysteresis of :mod:`hybrid_automata.events`). ``None`` when no
+    sample clearly left, or the run of samples next to the start meets a gap between
+    scanned steps first."""
+    d = ev.direction
+    level = (min(g[0], 0.0) - ev.band0) if d < 0 else (max(g[0], 0.0) + ev.band0)
+    head = g[1:] * d
+    departed = head < 0
+    stop = np.flatnonzero(departed | (head > level * d))
+    if not len(stop) or departed[stop[0]]:
+        return None
+    j = int(stop[0]) + 1
+    if gaps is not None and len(gaps) and gaps[0] < j:
+        return None
+    lo, hi = float(grid[j - 1]), float(grid[j])
+    dense = sol.sol
+    i = min(max(int(np.searchsorted(dense.ts, 0.5 * (lo + hi), side="right")) - 1, 0), len(dense.ts) - 2)
+    at = point_evaluator(dense.interpolants[i])
+
+    def g_at(tt: float) -> float:
+        return ev(tt, np.asarray(at(tt), dtype=float))
+
+    width, resolution = hi - lo, 1e-12 * max(1.0, abs(lo))
+    while width > resolution:
+        width *= 0.5
+        value = g_at(lo + width)
+        if not math.isfinite(value):
+            return None
+        if value * d < 0:
+            found = _locate(ev, sol, lo + width, hi)
+            if found is not None:
+                return found
+            break
+
+    def beyond(tt: float) -> float:
+        return g_at(tt) - level
+
+    f_lo, f_hi = beyond(lo), beyond(hi)
+    if not (math.isfinite(f_lo) and math.isfinite(f_hi)) or f_lo * f_hi > 0:
+        return None
+    if f_lo == 0 or f_hi == 0:
+        return lo if f_lo == 0 else hi
+    try:
+        root = float(scipy.optimize.brentq(beyond, lo, hi, xtol=1e-14, rtol=4 * np.finfo(float).eps))
+    except (ValueError, RuntimeError):
+        return None
+    return root if math.isfinite(root) else None
 
 
 def steps_to_scan(

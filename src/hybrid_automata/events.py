@@ -16,10 +16,14 @@ when the condition becomes true, so a conjunction is one event: the bouncing bal
   continuous ``rho`` (``-|s|`` only touches zero), so each gets its own crossing event
   (direction 0) and counts as false (``-inf``) in ``rho``. On their boundary at the start they
   count as ``band - |s|`` (true while the state rests on the surface). ``!=`` is the mirror.
-* Hysteresis: a function whose start value lies within its band of zero (the run rests on a
-  boundary, or has just crossed one) is offset so that it fires only once it has clearly
-  left that value: ``rho - max(rho0, 0) - band`` for edges, ``rho - min(rho0, 0) + band``
-  for the invariant. An atom that rests on its boundary therefore never stops the solver.
+* Starts on a boundary: a function whose start value lies within its band of zero (the run
+  rests on a boundary, or has just crossed one) fires only once it has clearly left that
+  value. Its sign at the start is not a crossing (``crossing_scan``), and a start on the
+  firing side that the state leaves and returns to inside one sample interval is found by
+  the scan (``_return_to_start_side``). After a segment that made no progress, the
+  functions are offset by that hysteresis: ``rho - max(rho0, 0) - band`` for edges,
+  ``rho - min(rho0, 0) + band`` for the invariant (:func:`edge_offset`,
+  :func:`invariant_offset`, applied by ``segment_events``).
 """
 
 from __future__ import annotations

@@ -241,3 +241,60 @@ def test_events_ending_the_segment_together_are_not_root_found_again(monkeypatch
     # the sine trap's peaks inside long steps are still found (and root-found)
     test_affine_sine_trap_misses_no_peak()
     assert calls
+
+
+def _one_step_run() -> Any:
+    """One RK45 step over [0, 1] of ``y' = 1``: a dense output to put event functions on."""
+    run = integrate_flow(
+        lambda t, y: np.ones(1), 0.0, np.zeros(1), 1.0, method="RK45", events=[],
+        rtol=1e-8, atol=1e-10, first_step=1.0, max_step=math.inf,
+    )
+    assert len(run.t) == 2
+    return run
+
+
+@pytest.mark.parametrize("direction", [-1.0, 1.0])
+def test_a_return_to_the_start_side_inside_the_first_sample_interval_is_found(direction: float) -> None:
+    """An event that starts within its band on its firing side (-1e-12), is on the other side
+    on (0, 1e-3) only and clearly fired from there on: its samples show no sign change (the
+    first after the start is at 1/8); the crossing is located at 1e-3."""
+    run = _one_step_run()
+
+    def g(t: float, y: np.ndarray) -> float:
+        return -direction * (-1e-12 + float(y[0]) * (1e-3 - float(y[0])) * 1e3)
+
+    ev = SegmentEvent("invariant" if direction < 0 else "edge", direction, g, None, "bump", band0=1e-9)
+    found = crossing_scan.first_hidden_crossing(run, [ev], 0.0, 1.0, 8)
+    assert found is not None and found[1] is ev
+    assert found[0] == pytest.approx(1e-3 - 1e-12, abs=1e-12)
+
+
+def test_a_start_that_never_reaches_the_other_side_fires_once_clearly_left() -> None:
+    """An invariant's event that starts within its band below zero and falls: the start is
+    not a crossing, but once it is below its start value by the band it has left (the
+    hysteresis of events.py): the crossing is where it is."""
+    run = _one_step_run()
+
+    def g(t: float, y: np.ndarray) -> float:
+        return -1e-12 - float(y[0])
+
+    ev = SegmentEvent("invariant", -1.0, g, None, "falls", band0=1e-9)
+    found = crossing_scan.first_hidden_crossing(run, [ev], 0.0, 1.0, 8)
+    assert found is not None
+    assert found[0] == pytest.approx(1e-9, rel=1e-6)
+
+
+def test_a_start_on_the_firing_side_that_moves_off_is_no_crossing() -> None:
+    """Within its band on the firing side at the start and then on the other side: the usual
+    start (nothing to find), however long the first sample interval."""
+    run = _one_step_run()
+
+    def g(t: float, y: np.ndarray) -> float:
+        return -1e-12 + float(y[0])
+
+    ev = SegmentEvent("invariant", -1.0, g, None, "rises", band0=1e-9)
+    assert crossing_scan.first_hidden_crossing(run, [ev], 0.0, 1.0, 8) is None
+    # a start outside its band is not the start's concern: an event below -band at t0
+    # that stays below has no crossing to find either
+    far = SegmentEvent("invariant", -1.0, lambda t, y: -1.0 - float(y[0]), None, "below", band0=1e-9)
+    assert crossing_scan.first_hidden_crossing(run, [far], 0.0, 1.0, 8) is None

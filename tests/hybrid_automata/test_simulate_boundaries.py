@@ -201,16 +201,37 @@ def test_bouncing_ball_style_resets_satisfy_their_target_invariant() -> None:
     np.testing.assert_allclose([jp.t for jp in tr.jumps], want, atol=1e-12)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known gap: a segment that starts on the invariant's boundary rounded to the wrong "
-    "side (x = -3e-18, moving up) and whose first step spans the whole bounce sees the "
-    "invariant negative at both ends; the scan puts both crossings in its first sample "
-    "interval, the first one being the start (see the closing note of this stop)",
-)
-def test_a_first_step_longer_than_a_bounce_does_not_lose_the_floor() -> None:
-    from .examples import bouncing_ball
+@pytest.mark.parametrize("method", ["RK23", "RK45", "DOP853"])
+@pytest.mark.parametrize("first_step", [0.05, 0.5, 2.0])
+def test_a_first_step_longer_than_a_bounce_does_not_lose_the_floor(method: str, first_step: float) -> None:
+    """Near the Zeno time a segment starts on the floor rounded below it (x = -3e-18, moving
+    up) and a long first step (the flow is polynomial: no error to shrink it) holds the whole
+    bounce in its first sample interval; the return to the floor is still found."""
+    from .examples import bouncing_ball, bouncing_ball_impacts
 
-    traj = simulate(bouncing_ball(), t_end=10.0, rtol=1e-10, atol=1e-12, first_step=0.5)
+    traj = simulate(bouncing_ball(), t_end=10.0, rtol=1e-10, atol=1e-12, first_step=first_step, method=method)
     assert traj.termination.cause == "zeno"
     assert min(float(s.ys[:, 0].min()) for s in traj.segments) > -1e-9
+    want = bouncing_ball_impacts(len(traj.jumps))
+    np.testing.assert_allclose([jp.t for jp in traj.jumps], want, rtol=0, atol=1e-9)
+
+
+def test_a_non_affine_floor_is_not_lost_by_a_long_first_step() -> None:
+    """The same return to the start's boundary with a floor the skip rule cannot bound
+    (``x (1 + x^2)``, a cubic of the state): every step is sampled, none hides the return."""
+    from .examples import bouncing_ball_impacts
+
+    floor = "x*(1 + x**2)"
+    ball = HybridAutomaton(
+        name="cubic_floor",
+        variables=("x", "v"),
+        locations=(location_from_text("fall", {"x": "v", "v": "-9.81"}, f"{floor} >= 0"),),
+        edges=(edge_from_text("fall", "fall", None, f"{floor} <= 0 and v < 0", {"v": "-0.8*v"}),),
+        initial_location="fall",
+        initial_state={"x": 1.0, "v": 0.0},
+    )
+    traj = simulate(ball, t_end=10.0, rtol=1e-10, atol=1e-12, first_step=0.5)
+    assert traj.termination.cause == "zeno"
+    assert min(float(s.ys[:, 0].min()) for s in traj.segments) > -1e-9
+    want = bouncing_ball_impacts(len(traj.jumps))
+    np.testing.assert_allclose([jp.t for jp in traj.jumps], want, rtol=0, atol=1e-9)
