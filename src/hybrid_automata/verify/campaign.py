@@ -27,8 +27,9 @@ from ..expressions import RESERVED
 from ..model import HybridAutomaton
 from ..spec.yaml_source import format_path
 from .dask_backend import UnitFailure
+from .joint_search import search_properties
 from .properties import Property, build_property
-from .search import SearchResult, SpecBuilder, reproduce_command, search_property
+from .search import SearchResult, SpecBuilder, reproduce_command
 from .section import Path, Varied, VerifySection, check_names, parse_verify_section
 
 __all__ = [
@@ -175,19 +176,17 @@ _PLANS: dict[tuple[str, tuple[tuple[str, str], ...], float | None], Plan] = {}
 
 
 def run_unit(unit: WorkUnit, progress: Callable[[], None] | None = None) -> list[SearchResult]:
-    """Search one batch for every property (in spec order; runs are simulated once and shared
-    through the per-process cache). A top-level function: safe to pickle and to run in a
-    spawned process or on a Dask worker."""
+    """Search one batch for every property (in spec order; the examples drawn once for all of
+    them, :mod:`~.joint_search`, and each run simulated once). A top-level function: safe to
+    pickle and to run in a spawned process or on a Dask worker."""
     key = (unit.spec_path, unit.overrides, unit.t_end)
     plan = _PLANS.get(key)
     if plan is None:
         plan = load_plan(unit.spec_path, dict(unit.overrides), unit.t_end)
         _PLANS[key] = plan
-    return [
-        search_property(prop, plan.builder, plan.varied, examples=unit.examples, seed=unit.seed,
-                        constants=plan.section.constants, progress=progress, search=unit.search)
-        for prop in plan.properties
-    ]
+    return search_properties(plan.properties, plan.builder, plan.varied, examples=unit.examples,
+                             seed=unit.seed, constants=plan.section.constants, progress=progress,
+                             search=unit.search)
 
 
 @dataclass(frozen=True)

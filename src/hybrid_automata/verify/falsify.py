@@ -26,21 +26,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
 
 import numpy as np
 import scipy.optimize
 
+from .joint_search import failed_result
 from .properties import Property, PropertyResult
-from .search import (
-    Builder,
-    Counterexample,
-    SearchResult,
-    Values,
-    check_run,
-    hypothesis_search,
-    run_example,
-)
+from .search import Builder, SearchResult, Values, check_run, run_example
 from .section import Choices, Range, Varied
 
 __all__ = ["FD_STEP", "guided_search"]
@@ -145,15 +137,5 @@ def guided_search(
         failed = exc
     if failed is None:
         return SearchResult(prop.name, prop.kind, True, calls)
-    shrunk = None
-    if shrink:
-        shrunk = hypothesis_search(prop, builder, varied, examples=examples, seed=seed, constants=constants,
-                                   start=failed.values)
-    if shrunk is not None and shrunk.counterexample is not None:
-        return SearchResult(prop.name, prop.kind, False, calls, shrunk.shrinks, shrunk.counterexample)
-    assert failed.result.violation is not None
-    groups: dict[str, dict[str, Any]] = {"parameters": {}, "initial": {}, "plugin": {}}
-    for (group, name), value in failed.values.items():
-        groups[group][name] = value
-    cx = Counterexample(groups["parameters"], groups["initial"], groups["plugin"], failed.result.violation)
-    return SearchResult(prop.name, prop.kind, False, calls, 0, cx)
+    return failed_result(prop, builder, varied, examples=examples, seed=seed, constants=constants,
+                         values=failed.values, result=failed.result, calls=calls, shrink=shrink)
