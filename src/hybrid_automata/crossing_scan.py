@@ -58,8 +58,8 @@ def first_hidden_crossing(
     if not events or sol.sol is None or len(sol.t) < 2:
         return None
     steps, events = steps_to_scan(events, sol)
-    if steps is not None and not steps.any():
-        return None
+    if not events or (steps is not None and not steps.any()):
+        return None  # (no event is looked at on any step)
     sampled = sample_steps(sol, dense_checks, steps)
     if sampled is None:
         return None

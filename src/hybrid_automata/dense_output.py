@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+import scipy.integrate
 
 from .model import FloatArray
 
@@ -16,11 +17,71 @@ __all__ = [
     "StepSpans",
     "dense_bytes",
     "many_segments_values",
+    "ode_solution",
     "rk_arrays",
     "rk_stack",
     "solution_values",
     "step_spans",
 ]
+
+
+def ode_solution(ts: FloatArray, interpolants: list[Any], alt_segment: bool = False) -> Any:
+    """``scipy.integrate.OdeSolution(ts, interpolants, alt_segment)`` for the steps of one
+    solver run, whose times are strictly monotone by construction (or one zero-length
+    step): the attributes are set without the constructor's checks of ``ts`` (a tenth of a
+    short segment's own work). The first call in a process compares the result with the
+    constructor's, attribute by attribute, on a test case; if they differ (another SciPy),
+    every solution is constructed."""
+    global _FAST_SOLUTION
+    if _FAST_SOLUTION is None:
+        _FAST_SOLUTION = _solutions_agree()
+    if not _FAST_SOLUTION:
+        return scipy.integrate.OdeSolution(ts, interpolants, alt_segment=alt_segment)
+    return _solution(ts, interpolants, alt_segment)
+
+
+_FAST_SOLUTION: bool | None = None
+
+
+def _solution(ts: FloatArray, interpolants: list[Any], alt_segment: bool) -> Any:
+    sol = object.__new__(scipy.integrate.OdeSolution)
+    sol.n_segments = len(interpolants)
+    sol.ts = ts
+    sol.interpolants = interpolants
+    if ts[-1] >= ts[0]:
+        sol.t_min, sol.t_max, sol.ascending = ts[0], ts[-1], True
+        sol.side = "right" if alt_segment else "left"
+        sol.ts_sorted = ts
+    else:
+        sol.t_min, sol.t_max, sol.ascending = ts[-1], ts[0], False
+        sol.side = "left" if alt_segment else "right"
+        sol.ts_sorted = ts[::-1]
+    return sol
+
+
+def _solutions_agree() -> bool:
+    """Whether :func:`_solution` gives the constructor's attributes (names, types, values),
+    forwards and backwards, with and without ``alt_segment``."""
+    try:
+        for ts in (np.array([0.0, 0.5, 1.0]), np.array([1.0, 0.5, 0.0]), np.array([2.0, 2.0])):
+            for alt in (False, True):
+                pieces = [object() for _ in range(len(ts) - 1)]
+                a = vars(scipy.integrate.OdeSolution(ts, pieces, alt_segment=alt))
+                b = vars(_solution(ts, pieces, alt))
+                if a.keys() != b.keys():
+                    return False
+                for name, value in a.items():
+                    other = b[name]
+                    if type(value) is not type(other):
+                        return False
+                    if isinstance(value, np.ndarray):
+                        if not (np.array_equal(value, other) and (value.base is ts) == (other.base is ts)):
+                            return False
+                    elif value is not other and value != other:
+                        return False
+    except Exception:  # another SciPy's internals
+        return False
+    return True
 
 
 def rk_stack(sol: Any) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None:

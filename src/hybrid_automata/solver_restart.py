@@ -17,7 +17,6 @@ always constructed.
 
 from __future__ import annotations
 
-import copy
 import math
 from collections.abc import Callable
 from typing import Any
@@ -91,7 +90,8 @@ def _restart(
         raise ValueError("`y0` must be 1-dimensional.")
     if not math.isfinite(y.dot(y)) and not np.isfinite(y).all():  # dot: cheap, may overflow
         raise ValueError("All components of the initial state `y0` must be finite.")
-    s = copy.copy(template)
+    s = object.__new__(type(template))  # copy.copy's result, without its reduce protocol
+    s.__dict__.update(template.__dict__)
     s.t_old = None
     s.t = t0
     s.y = y

@@ -28,6 +28,7 @@ import numpy as np
 import scipy.integrate
 import scipy.optimize
 
+from .dense_output import ode_solution
 from .model import FloatArray
 from .solver_restart import SolverPool
 
@@ -232,8 +233,8 @@ def integrate_flow(
     t_arr = np.array(ts)
     sol = None
     if interpolants:
-        sol = scipy.integrate.OdeSolution(t_arr, interpolants, alt_segment=method in ("BDF", "LSODA"))
-    return FlowResult(t_arr, np.vstack(ys).T, sol, -1 if status is None else status, message, fired)
+        sol = ode_solution(t_arr, interpolants, alt_segment=method in ("BDF", "LSODA"))
+    return FlowResult(t_arr, np.array(ys).T, sol, -1 if status is None else status, message, fired)
 
 
 def _active(g: list[float], g_new: list[float], directions: list[float]) -> list[int]:
