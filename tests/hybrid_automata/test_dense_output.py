@@ -134,3 +134,41 @@ def test_dense_bytes_counts_every_array_of_every_interpolant(method: str) -> Non
     expected = sum(a.nbytes for a in arrays)
     assert dense_bytes(sol.sol) == expected > 0
     assert dense_bytes(None) == 0
+
+
+@pytest.mark.parametrize("method", ["RK45", "DOP853", "Radau", "BDF"])
+@pytest.mark.parametrize("backwards", [False, True])
+def test_a_solver_runs_solution_is_scipys(method: str, backwards: bool) -> None:
+    """``ode_solution`` (set without the constructor's checks) has the constructor's
+    attributes and values, forwards and backwards, for SciPy's segment sides."""
+    import hybrid_automata.dense_output as dense_output
+
+    t_end = -3.0 if backwards else 3.0
+    run = integrate_flow(
+        lambda t, y: np.array([y[1], -y[0]]), 0.0, np.array([1.0, 0.0]), t_end,
+        method=method, events=[], rtol=1e-8, atol=1e-10, max_step=0.5,
+    )
+    assert run.sol is not None and dense_output._FAST_SOLUTION
+    alt = method in ("BDF", "LSODA")
+    want = scipy.integrate.OdeSolution(run.t, run.sol.interpolants, alt_segment=alt)
+    got = vars(run.sol)
+    assert got.keys() == vars(want).keys()
+    for name, value in vars(want).items():
+        if isinstance(value, np.ndarray):
+            np.testing.assert_array_equal(got[name], value)
+        else:
+            assert got[name] == value and type(got[name]) is type(value)
+    grid = np.linspace(0.0, t_end, 41)
+    np.testing.assert_array_equal(run.sol(grid), want(grid))
+
+
+def test_another_scipys_solution_is_constructed(monkeypatch: pytest.MonkeyPatch) -> None:
+    """When the attributes set by hand would differ from the constructor's, every solution is
+    constructed (checked once per process)."""
+    import hybrid_automata.dense_output as dense_output
+
+    monkeypatch.setattr(dense_output, "_FAST_SOLUTION", None)
+    monkeypatch.setattr(dense_output, "_solution", lambda ts, pieces, alt: object())
+    ts = np.array([0.0, 1.0])
+    sol = dense_output.ode_solution(ts, [object()])
+    assert dense_output._FAST_SOLUTION is False and isinstance(sol, scipy.integrate.OdeSolution)
