@@ -75,7 +75,7 @@ class TrajectoryRecorder:
         if self.segments and self.segments[-1].j == j:
             prev = self.segments[-1]
             was_point = len(prev.ts) == 1
-            if was_point and ts[0] == prev.ts[0] and (ys[0] == prev.ys[0]).all():
+            if was_point and ts[0] == prev.ts[0] and ys[0].tolist() == prev.ys[0].tolist():
                 # a flow piece from the segment's start point (after a jump): it replaces it
                 prev.ts, prev.ys = ts, ys
                 prev.dense = None if dense is None else PiecewiseDense(prev.t_end, dense)

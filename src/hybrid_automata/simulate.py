@@ -118,7 +118,7 @@ class _Runner:
         self._memo_dy = np.empty(0)
         self._n_rhs = 0
         self._solvers = SolverPool()
-        self._checked: dict[str, Callable[[float, FloatArray], FloatArray]] = {}
+        self._checked: dict[tuple[str, bool], Callable[[float, FloatArray], FloatArray]] = {}
 
     def _rhs(self, loc: CompiledLocation, t: float, y: FloatArray) -> FloatArray:
         """The flow of ``loc`` at ``(t, y)``, counted, with typed failures. The last point is
@@ -136,8 +136,10 @@ class _Runner:
         time matches (the first call is at the segment's start), but the solver's other
         points are not remembered (it never asks twice, and a slope at the stop is taken at
         the root, not at a step)."""
+        if self.progress is None:
+            return self._checked_flow(loc, solver=True)
         # with a progress callback, every evaluation goes through _flow, which reports
-        flow = self._checked_flow(loc) if self.progress is None else functools.partial(self._flow, loc)
+        flow = functools.partial(self._flow, loc)
 
         def fun(t: float, y: FloatArray) -> FloatArray:
             if t == self._memo_t:  # (rare: the remembered point's full test is _rhs's)
@@ -153,14 +155,20 @@ class _Runner:
             self.progress(t)
         return self._checked_flow(loc)(t, y)
 
-    def _checked_flow(self, loc: CompiledLocation) -> Callable[[float, FloatArray], FloatArray]:
-        """``loc``'s flow kernel, counted, with typed failures (one function per location)."""
-        checked = self._checked.get(loc.name)
+    def _checked_flow(
+        self, loc: CompiledLocation, solver: bool = False
+    ) -> Callable[[float, FloatArray], FloatArray]:
+        """``loc``'s flow kernel, counted, with typed failures (one function per location).
+        With ``solver``, the function :meth:`_solver_rhs` gives the solver: the same, but the
+        remembered point is looked at where the time matches."""
+        checked = self._checked.get((loc.name, solver))
         if checked is not None:
             return checked
         kernel = loc.flow_kernel
 
         def counted(t: float, y: FloatArray) -> FloatArray:
+            if solver and t == self._memo_t:  # (rare: the remembered point's full test is _rhs's)
+                return self._rhs(loc, t, y)
             self._n_rhs += 1
             try:
                 dy = kernel(t, y)
@@ -172,7 +180,7 @@ class _Runner:
                 self._check_flow(loc, t, y, dy)
             return dy
 
-        self._checked[loc.name] = counted
+        self._checked[(loc.name, solver)] = counted
         return counted
 
     @staticmethod
@@ -376,7 +384,7 @@ class _Runner:
                     self.stalled += 1
                 if self.stalled > _MAX_STALLS:
                     raise RunStop("solver_failure", t, self._stall_message(loc_name, t))
-                if not np.isfinite(y).all():
+                if not math.isfinite(y.dot(y)) and not np.isfinite(y).all():  # (dot: cheap, may overflow)
                     raise RunStop("non_finite", t, f"location {loc_name!r}: state not finite at t={t:.12g}")
                 if self.progress is not None:
                     self.progress(t)
