@@ -261,15 +261,23 @@ def _earliest_root(
     """The earliest root among the ``active`` events of a step, and the events whose roots
     lie at it or before it, in the order of their roots (ties in event order).
 
-    The first active event's root is found on the whole step; each further event is first
-    evaluated at the earliest root so far and root-found (on the shorter bracket) only when
-    it has already changed sign there. An event that crosses at the same instant as another
-    (a guard and the invariant boundary it shares) costs one evaluation instead of a search.
+    The first active event's root is found on the whole step. An event that is its exact
+    negative at every point that search evaluated (a guard ``x >= c`` and the invariant
+    ``x <= c`` it shares a surface with) has the same root, bit for bit: Brent's iteration on
+    ``-f`` evaluates the same points and returns the same root as on ``f`` (negation is exact
+    and every step of the iteration commutes with it), so it is not searched again. Each
+    further event is evaluated at the earliest root so far and root-found (on the shorter
+    bracket) only when it has already changed sign there.
     """
     at = point_evaluator(interp)
-    best = _root(events[active[0]], interp, t_old, t)
+    others = active[1:]
+    trace: list[tuple[float, list[float]]] = []
+    best = _root(events[active[0]], interp, t_old, t, [events[k] for k in others], trace if others else None)
     found: list[tuple[float, int]] = [(best, active[0])]
-    for k in active[1:]:
+    for j, k in enumerate(others):
+        if all(watched[j] == -value for value, watched in trace):
+            found.append((best, k))  # the mirror image of the first search
+            continue
         value = float(events[k](best, at(best)))
         if not _active([g_old[k]], [value], [directions[k]]):
             continue  # no sign change before the earliest root: this one is later
@@ -280,13 +288,25 @@ def _earliest_root(
     return best, [k for r, k in found if r <= best]
 
 
-def _root(event: Any, interp: Any, t_old: float, t: float) -> float:
+def _root(
+    event: Any,
+    interp: Any,
+    t_old: float,
+    t: float,
+    watched: Sequence[Any] = (),
+    trace: list[tuple[float, list[float]]] | None = None,
+) -> float:
+    """Brent's root of ``event`` on ``[t_old, t]`` over the step ``interp``; with ``trace``,
+    ``(value, [w(t, y) for w in watched])`` at every point evaluated, in order."""
     at = point_evaluator(interp)
 
     def g(tt: float) -> float:
-        value = event(tt, at(tt))
+        y = at(tt)
+        value = event(tt, y)
         if value != value:  # what brentq's own wrapper checks (its np.isnan costs a microsecond)
             raise ValueError(f"The function value at x={tt:f} is NaN; solver cannot continue.")
+        if trace is not None:
+            trace.append((value, [float(w(tt, y)) for w in watched]))
         return value
 
     if _BRENTQ is None:  # pragma: no cover - another SciPy layout

@@ -149,3 +149,48 @@ def test_an_event_that_turns_nan_inside_its_bracket_is_an_error_as_with_brentq()
     g.direction = 0.0  # type: ignore[attr-defined]
     with pytest.raises(ValueError, match="NaN"):
         _flow(_oscillator, 20.0, "RK45", events=[g], max_step=5.0)
+
+
+def _counted(fn, direction: float, calls: list[float]):  # type: ignore[no-untyped-def]
+    def g(t: float, y: np.ndarray) -> float:
+        calls.append(t)
+        return float(fn(y))
+
+    g.direction = direction  # type: ignore[attr-defined]
+    return g
+
+
+@pytest.mark.parametrize("method", ["RK23", "RK45", "DOP853"])
+def test_an_events_mirror_image_shares_its_root_without_a_search(method: str) -> None:
+    """A guard ``x >= 0.3`` and the invariant ``x <= 0.3`` of the same surface: the second is
+    the first's exact negative wherever the first's search looked, so it fires at the same
+    root (Brent's iteration on ``-f`` is its iteration on ``f``), evaluated there only."""
+    guard_calls: list[float] = []
+    inv_calls: list[float] = []
+    guard = _counted(lambda y: y[0] - 0.5, 1.0, guard_calls)
+    invariant = _counted(lambda y: 0.5 - y[0], -1.0, inv_calls)
+
+    def rotation(t: float, y: np.ndarray) -> np.ndarray:
+        return np.array([y[1], -y[0]])
+
+    kw = {"method": method, "rtol": 1e-9, "atol": 1e-11, "max_step": 0.4}
+    run = integrate_flow(rotation, 0.0, np.array([0.0, 1.0]), 2.0, events=[guard, invariant], **kw)
+    alone = integrate_flow(rotation, 0.0, np.array([0.0, 1.0]), 2.0,
+                           events=[_counted(lambda y: 0.5 - y[0], -1.0, [])], **kw)
+    assert run.status == 1 and run.fired == [0, 1]
+    assert run.t[-1] == alone.t[-1]  # the invariant's own search finds the same root
+    assert abs(np.sin(run.t[-1]) - 0.5) < 1e-8
+    searched = len(guard_calls) - len(run.t)  # the guard's evaluations inside the last step
+    assert searched >= 5 and len(inv_calls) - len(run.t) == searched  # watched, not searched
+
+
+def test_an_event_that_is_not_a_mirror_image_is_searched() -> None:
+    """Events crossing close together but not exact negatives get their own search and the
+    earlier root wins."""
+    calls: list[float] = []
+    late = _counted(lambda y: y[0] - 0.3, 1.0, [])
+    early = _counted(lambda y: 0.3 - 1e-7 - y[0], -1.0, calls)
+    run = integrate_flow(lambda t, y: np.array([1.0]), 0.0, np.zeros(1), 1.0, method="RK45",
+                         events=[late, early], rtol=1e-9, atol=1e-11, max_step=0.25)
+    assert run.status == 1 and run.fired == [1]
+    assert run.t[-1] == pytest.approx(0.3 - 1e-7, abs=1e-14)
