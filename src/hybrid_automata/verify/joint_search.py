@@ -21,7 +21,6 @@ from typing import Any
 
 from hypothesis import Phase, given
 from hypothesis import seed as hypothesis_seed
-from hypothesis import strategies as st
 
 from .properties import Property, PropertyResult
 from .search import (
@@ -32,10 +31,11 @@ from .search import (
     _no_local_constants,
     _settings_for,
     check_run,
+    drawn_values,
     hypothesis_search,
     run_example,
     search_property,
-    strategy_for,
+    values_strategy,
 )
 from .section import Varied
 
@@ -67,17 +67,14 @@ def search_properties(
                             progress=progress, search=search, shrink=shrink)
             for p in props
         ]
-    keys = [(v.group, v.name) for v in varied]
-    strategy = st.fixed_dictionaries(
-        {f"{g}\x00{n}": strategy_for(v.domain) for (g, n), v in zip(keys, varied, strict=True)}
-    )
+    strategy = values_strategy(varied)
     calls = 0
     first: list[tuple[int, Values, PropertyResult] | None] = [None] * len(props)
 
     def body(drawn: dict[str, Any]) -> None:
         nonlocal calls
         calls += 1
-        values: Values = {tuple(k.split("\x00", 1)): v for k, v in drawn.items()}  # type: ignore[misc]
+        values = drawn_values(drawn)
         run = run_example(builder, values, constants)
         for i, prop in enumerate(props):
             if first[i] is not None:

@@ -311,6 +311,16 @@ def search_property(
     return found
 
 
+def values_strategy(varied: Sequence[Varied]) -> st.SearchStrategy[dict[str, Any]]:
+    """One draw of every varied name (keys ``group\\x00name``, see :func:`drawn_values`)."""
+    return st.fixed_dictionaries({f"{v.group}\x00{v.name}": strategy_for(v.domain) for v in varied})
+
+
+def drawn_values(drawn: dict[str, Any]) -> Values:
+    """The :data:`Values` of one draw of :func:`values_strategy`."""
+    return {tuple(k.split("\x00", 1)): v for k, v in drawn.items()}  # type: ignore[misc]
+
+
 def hypothesis_search(
     prop: Property,
     builder: Builder,
@@ -326,13 +336,12 @@ def hypothesis_search(
     """Hypothesis search (``start=None``), or, given a failing ``start``, replay it through
     hypothesis' example database and shrink it (``None`` if it does not fail on replay)."""
     keys = [(v.group, v.name) for v in varied]
-    strategy = st.fixed_dictionaries({f"{g}\x00{n}": strategy_for(v.domain) for (g, n), v in zip(keys, varied,
-                                                                                                 strict=True)})
+    strategy = values_strategy(varied)
     counts = {"calls": 0, "first": 0}
 
     def body(drawn: dict[str, Any]) -> None:
         counts["calls"] += 1
-        values: Values = {tuple(k.split("\x00", 1)): v for k, v in drawn.items()}  # type: ignore[misc]
+        values = drawn_values(drawn)
         result = check_run(prop, run_example(builder, values, constants))
         if progress is not None and not counts["first"] and start is None:
             progress()
