@@ -13,6 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scipy.integrate
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hybrid_automata.boundary import AtomScales, PointView
 from hybrid_automata.expressions import parse_condition
@@ -235,3 +237,29 @@ def test_a_non_affine_floor_is_not_lost_by_a_long_first_step() -> None:
     assert min(float(s.ys[:, 0].min()) for s in traj.segments) > -1e-9
     want = bouncing_ball_impacts(len(traj.jumps))
     np.testing.assert_allclose([jp.t for jp in traj.jumps], want, rtol=0, atol=1e-9)
+
+
+@settings(max_examples=12, deadline=None)
+@given(
+    h0=st.floats(0.5, 3.0),
+    e=st.floats(0.5, 0.9),
+    first_step=st.floats(1e-3, 2.0),
+    method=st.sampled_from(["RK23", "RK45", "DOP853"]),
+)
+def test_no_first_step_loses_the_floor(h0: float, e: float, first_step: float, method: str) -> None:
+    """Over drop heights, restitutions, first steps and methods: the run reaches its Zeno
+    time, never goes below the floor and bounces at the analytic impact times. (Impacts after
+    a bounce lower than a thousand bands, 2e-6 m, are not compared: a bounce within the
+    floor's band is the ball resting on it, docs/semantics.md.)"""
+    from .examples import bouncing_ball, bouncing_ball_impacts
+
+    traj = simulate(
+        bouncing_ball(h0=h0, e=e), t_end=20.0, rtol=1e-10, atol=1e-12, first_step=first_step, method=method
+    )
+    assert traj.termination.cause == "zeno"
+    assert min(float(s.ys[:, 0].min()) for s in traj.segments) > -1e-9
+    want = bouncing_ball_impacts(len(traj.jumps), h0=h0, e=e)
+    high = [k for k in range(len(want)) if h0 * e ** (2 * k) > 2e-6]  # the apex before impact k + 1
+    assert len(high) >= 5
+    got = [traj.jumps[k].t for k in high]
+    np.testing.assert_allclose(got, [want[k] for k in high], rtol=0, atol=1e-8)
