@@ -125,17 +125,11 @@ def _return_to_start_side(
     if gaps is not None and len(gaps) and gaps[0] < j:
         return None
     lo, hi = float(grid[j - 1]), float(grid[j])
-    dense = sol.sol
-    i = min(max(int(np.searchsorted(dense.ts, 0.5 * (lo + hi), side="right")) - 1, 0), len(dense.ts) - 2)
-    at = point_evaluator(dense.interpolants[i])
-
-    def g_at(tt: float) -> float:
-        return ev(tt, np.asarray(at(tt), dtype=float))
-
+    at = _step_point(sol, lo, hi)
     width, resolution = hi - lo, 1e-12 * max(1.0, abs(lo))
     while width > resolution:
         width *= 0.5
-        value = g_at(lo + width)
+        value = ev(lo + width, np.asarray(at(lo + width), dtype=float))
         if not math.isfinite(value):
             return None
         if value * d < 0:
@@ -143,20 +137,7 @@ def _return_to_start_side(
             if found is not None:
                 return found
             break
-
-    def beyond(tt: float) -> float:
-        return g_at(tt) - level
-
-    f_lo, f_hi = beyond(lo), beyond(hi)
-    if not (math.isfinite(f_lo) and math.isfinite(f_hi)) or f_lo * f_hi > 0:
-        return None
-    if f_lo == 0 or f_hi == 0:
-        return lo if f_lo == 0 else hi
-    try:
-        root = float(scipy.optimize.brentq(beyond, lo, hi, xtol=1e-14, rtol=4 * np.finfo(float).eps))
-    except (ValueError, RuntimeError):
-        return None
-    return root if math.isfinite(root) else None
+    return _locate(ev, sol, lo, hi, level)
 
 
 def steps_to_scan(
@@ -354,17 +335,22 @@ def _sample_some(sol: Any, k: int, which: np.ndarray) -> tuple[np.ndarray, np.nd
     return grid, states.transpose(1, 0, 2).reshape(states.shape[1], -1)
 
 
-def _locate(ev: SegmentEvent, sol: Any, lo: float, hi: float) -> float | None:
-    """Brent's method on the dense output; the endpoint nearest zero when the per-point
-    values (which may differ from the vectorised ones in the last bits) show no sign change."""
-
+def _step_point(sol: Any, lo: float, hi: float) -> Any:
+    """The point evaluator of the solver step that holds ``[lo, hi]``."""
     dense = sol.sol
-    mid = 0.5 * (lo + hi)  # [lo, hi] lies within one solver step
+    mid = 0.5 * (lo + hi)
     i = min(max(int(np.searchsorted(dense.ts, mid, side="right")) - 1, 0), len(dense.interpolants) - 1)
-    at = point_evaluator(dense.interpolants[i])
+    return point_evaluator(dense.interpolants[i])
+
+
+def _locate(ev: SegmentEvent, sol: Any, lo: float, hi: float, level: float = 0.0) -> float | None:
+    """Brent's method on the dense output for ``ev = level`` (``[lo, hi]`` within one solver
+    step); the endpoint nearest the level when the per-point values (which may differ from
+    the vectorised ones in the last bits) show no sign change."""
+    at = _step_point(sol, lo, hi)
 
     def g(tt: float) -> float:
-        return ev(tt, np.asarray(at(tt), dtype=float))
+        return ev(tt, np.asarray(at(tt), dtype=float)) - level
 
     f_lo, f_hi = g(lo), g(hi)
     if not (math.isfinite(f_lo) and math.isfinite(f_hi)):
