@@ -15,6 +15,7 @@ from .model import FloatArray
 __all__ = [
     "PiecewiseDense",
     "StepSpans",
+    "StepStack",
     "dense_bytes",
     "many_segments_values",
     "ode_solution",
@@ -22,6 +23,7 @@ __all__ = [
     "rk_stack",
     "solution_values",
     "step_spans",
+    "step_stack",
 ]
 
 
@@ -84,11 +86,11 @@ def _solutions_agree() -> bool:
     return True
 
 
-def rk_stack(sol: Any) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None:
-    """``(t_old, h, Q, y_old)`` of an ``OdeSolution`` whose pieces are all RK23/RK45
-    interpolants (:func:`rk_arrays`); ``None`` for other interpolants. Not kept: a recorded
-    trajectory's memory stays that of its interpolants."""
-    return rk_arrays(getattr(sol, "interpolants", None) or [])
+def rk_stack(sol: Any) -> StepStack | None:
+    """The :class:`StepStack` of an ``OdeSolution`` whose pieces are all RK23/RK45 or all
+    DOP853 interpolants (:func:`step_stack`); ``None`` for other interpolants. Not kept: a
+    recorded trajectory's memory stays that of its interpolants."""
+    return step_stack(getattr(sol, "interpolants", None) or [])
 
 
 def rk_arrays(interps: Sequence[Any]) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None:
@@ -101,6 +103,54 @@ def rk_arrays(interps: Sequence[Any]) -> tuple[FloatArray, FloatArray, FloatArra
         np.array([i.t_old for i in interps]),
         np.array([i.h for i in interps]),
         np.array([i.Q for i in interps]),
+        np.array([i.y_old for i in interps]),
+    )
+
+
+@dataclass(frozen=True)
+class StepStack:
+    """Interpolants of consecutive solver steps stacked into arrays, to be evaluated at many
+    points in one array expression: ``kind`` ``"rk"`` (RK23/RK45, ``coeffs`` is ``Q``, (m,
+    n_vars, order + 1)) or ``"dop853"`` (``coeffs`` is ``F``, (m, 7, n_vars)); ``t_old``,
+    ``h`` (m,) and ``y_old`` (m, n_vars)."""
+
+    kind: str
+    t_old: FloatArray
+    h: FloatArray
+    coeffs: FloatArray
+    y_old: FloatArray
+
+    def values(self, seg: np.ndarray, ts: FloatArray) -> FloatArray:
+        """Values (n, n_vars) at ``ts`` of the steps ``seg`` (indices, one per point): RK
+        steps by the RK formula (equal to SciPy's up to rounding), DOP853 steps with SciPy's
+        own operations in its order (bit for bit)."""
+        if self.kind == "rk":
+            return _rk_values((self.t_old, self.h, self.coeffs, self.y_old), seg, ts)
+        x = ((ts - self.t_old[seg]) / self.h[seg])[:, None]
+        F = self.coeffs
+        y = np.zeros((len(ts), F.shape[2]))
+        for i in range(F.shape[1]):
+            y += F[seg, F.shape[1] - 1 - i]
+            y *= x if i % 2 == 0 else 1 - x
+        y += self.y_old[seg]
+        return y
+
+
+def step_stack(interps: Sequence[Any]) -> StepStack | None:
+    """The :class:`StepStack` of interpolants that are all RK23/RK45 or all DOP853 ones;
+    ``None`` when there are none or their kinds differ."""
+    if not interps:
+        return None
+    rk = rk_arrays(interps)
+    if rk is not None:
+        return StepStack("rk", *rk[:2], rk[2], rk[3])
+    if not all(type(i).__name__ == "Dop853DenseOutput" for i in interps):
+        return None
+    return StepStack(
+        "dop853",
+        np.array([i.t_old for i in interps]),
+        np.array([i.h for i in interps]),
+        np.array([i.F for i in interps]),
         np.array([i.y_old for i in interps]),
     )
 
@@ -184,24 +234,24 @@ def step_spans(sol: Any) -> StepSpans | None:
 
 
 def solution_values(sol: Any, ts: FloatArray) -> FloatArray:
-    """``sol(ts)`` of an ``OdeSolution``, shape (n_vars, len(ts)): RK23/RK45 steps evaluated
-    together in one array expression (same step choice as ``OdeSolution``; values equal to
-    its own up to rounding), other methods through ``sol`` itself."""
+    """``sol(ts)`` of an ``OdeSolution``, shape (n_vars, len(ts)): RK23/RK45 and DOP853 steps
+    evaluated together in one array expression (:class:`StepStack`, same step choice as
+    ``OdeSolution``), other methods through ``sol`` itself."""
     stack = rk_stack(sol)
     ts = np.asarray(ts, dtype=float)
     if stack is None or not getattr(sol, "ascending", True):
         return np.asarray(sol(ts), dtype=float)
     seg = np.searchsorted(sol.ts, ts, side=sol.side) - 1
-    seg = np.clip(seg, 0, len(stack[1]) - 1)
-    return np.ascontiguousarray(_rk_values(stack, seg, ts).T)
+    seg = np.clip(seg, 0, len(stack.h) - 1)
+    return np.ascontiguousarray(stack.values(seg, ts).T)
 
 
 def many_segments_values(denses: Sequence[Any], points: Sequence[FloatArray]) -> list[FloatArray] | None:
     """The dense outputs of several consecutive segments (each a :class:`PiecewiseDense` or an
     ``OdeSolution``, in time order) at their own points, each strictly inside its segment:
     one array expression for all of them (the formula and step choice of
-    :func:`solution_values`), values of shape (n_k, n_vars). ``None`` unless every step of
-    every segment is an ascending RK23/RK45 one."""
+    :func:`solution_values`), values of shape (n_k, n_vars). ``None`` unless the steps of
+    all segments are ascending RK23/RK45 ones, or all ascending DOP853 ones."""
     interps: list[Any] = []
     first: list[int] = []
     for dense in denses:
@@ -211,19 +261,19 @@ def many_segments_values(denses: Sequence[Any], points: Sequence[FloatArray]) ->
             if not found or not getattr(piece, "ascending", True):
                 return None
             interps.extend(found)
-    stack = rk_arrays(interps)
+    stack = step_stack(interps)
     if stack is None:
         return None
     counts = [len(p) for p in points]
     if not sum(counts):
-        return [np.empty((0, stack[3].shape[1])) for _ in points]
+        return [np.empty((0, stack.y_old.shape[1])) for _ in points]
     ends = [*first[1:], len(interps)]
     ts = np.concatenate(points)
     # The step of a point: the last one starting before it (as OdeSolution's side="left"),
     # kept within the point's own segment.
-    seg = np.searchsorted(stack[0], ts, side="left") - 1
+    seg = np.searchsorted(stack.t_old, ts, side="left") - 1
     seg = np.clip(seg, np.repeat(first, counts), np.repeat(ends, counts) - 1)
-    return np.split(_rk_values(stack, seg, ts), np.cumsum(counts)[:-1])
+    return np.split(stack.values(seg, ts), np.cumsum(counts)[:-1])
 
 
 class PiecewiseDense:

@@ -3,7 +3,9 @@
 The same quantities as the point signals of :class:`~.dynamics.AvoidanceDynamics`, with the
 same operations per point, vectorised with numpy over the points (the columns of ``Y``):
 forward kinematics by :meth:`~.fast_kinematics.FastChain.columns_grid`, the quintics by
-:func:`quintic_rate_grid` and the secondary joints' rates by Cramer's rule per column. A
+:func:`quintic_rate_grid`, the task by :meth:`~.task.EndEffectorTask.pose_and_rate_grid` and
+the secondary joints' rates by Cramer's rule per column. They agree with the point signals to
+round-off, not bit for bit: numpy's ``**`` is not C's ``pow``, which Python's is. A
 column where Ns is singular makes :meth:`SignalGrids.joint_rates` raise
 :class:`ValueError`; the framework then falls back to the point signal, which names the
 posture.
@@ -11,6 +13,7 @@ posture.
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
@@ -26,6 +29,9 @@ __all__ = ["SignalGrids", "quintic_rate_grid"]
 
 FloatArray = NDArray[np.float64]
 GridSignal = Callable[[FloatArray, FloatArray, str], FloatArray]
+
+#: Grids whose joint rates :meth:`SignalGrids.joint_rates` keeps (one per location of a run).
+MEMO_GRIDS = 8
 
 
 def quintic_rate_grid(
@@ -55,16 +61,19 @@ class SignalGrids:
 
     def __init__(self, dyn: AvoidanceDynamics) -> None:
         self.dyn = dyn
-        self._key: tuple[str, bytes, bytes] | None = None
-        self._rates: FloatArray = np.zeros((dyn.n, 0))
+        self._rates: OrderedDict[tuple[str, bytes, bytes], FloatArray] = OrderedDict()
 
     def joint_rates(self, state: str, ts: FloatArray, Y: FloatArray) -> FloatArray:
         """:meth:`~.dynamics.AvoidanceDynamics.joint_rates` at many points (``ts`` (N,), ``Y``
         (n_vars, N)): shape (n, N), Cramer's rule per point, vectorised. Raises
-        :class:`ValueError` where Ns is singular. Memoised for the last grid (by content)."""
+        :class:`ValueError` where Ns is singular. Memoised for the last :data:`MEMO_GRIDS`
+        grids (by content): a property's joint rates are asked for one joint at a time, each
+        over every location's samples in turn."""
         key = (state, ts.tobytes(), Y.tobytes())
-        if key == self._key:
-            return self._rates
+        hit = self._rates.get(key)
+        if hit is not None:
+            self._rates.move_to_end(key)
+            return hit
         dyn = self.dyn
         n = dyn.n
         (x_e, y_e, phi_e), cols = dyn.kin.fast.columns_grid(Y[:n])
@@ -73,9 +82,7 @@ class SignalGrids:
         for j in dyn.pri_idx[state]:
             b = dyn.plan_base + 6 * j
             rates[j] = quintic_rate_grid(ts, *Y[b : b + 6])
-        desired = [dyn.cs.task.pose_and_rate(float(t)) for t in ts]
-        xd, yd, phid = (np.array([d[0][k] for d in desired]) for k in range(3))
-        vx, vy, vphi = (np.array([d[1][k] for d in desired]) for k in range(3))
+        (xd, yd, phid), (vx, vy, vphi) = dyn.cs.task.pose_and_rate_grid(ts)
         k = dyn.K
         psi_virtual = (vphi + k * (phid - phi_e), vy + k * (yd - y_e), vx + k * (xd - x_e))
         r = [np.zeros(len(ts)) for _ in range(3)]
@@ -93,7 +100,9 @@ class SignalGrids:
             raise ValueError(f"Ns of {state!r} is singular at some point of the grid")
         rr = tuple(r)
         rates[s0], rates[s1], rates[s2] = det3(rr, b_, c) / det, det3(a, rr, c) / det, det3(a, b_, rr) / det
-        self._key, self._rates = key, rates
+        self._rates[key] = rates
+        while len(self._rates) > MEMO_GRIDS:
+            self._rates.popitem(last=False)
         return rates
 
     def gamma(self, state: str, Y: FloatArray) -> FloatArray:
@@ -115,9 +124,8 @@ class SignalGrids:
     def rate(self, j: int) -> GridSignal:
         return lambda ts, Y, loc: self.joint_rates(loc, ts, Y)[j]
 
-    def _desired(self, ts: FloatArray) -> list[FloatArray]:
-        poses = [self.dyn.cs.task.pose_and_rate(float(t))[0] for t in ts]
-        return [np.array([p[k] for p in poses]) for k in range(3)]
+    def _desired(self, ts: FloatArray) -> FloatArray:
+        return self.dyn.cs.task.pose_and_rate_grid(ts)[0]
 
     def position_error(self, ts: FloatArray, Y: FloatArray, loc: str) -> FloatArray:
         xd, yd, _ = self._desired(ts)

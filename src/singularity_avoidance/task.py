@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-__all__ = ["COORDINATES", "EndEffectorTask", "Move", "MoveSpec", "TaskSpec", "profile", "profile_rate"]
+__all__ = ["COORDINATES", "EndEffectorTask", "Move", "MoveSpec", "TaskSpec", "profile", "profile_rate", "profile_rate_grid"]
 
 FloatArray = NDArray[np.float64]
 
@@ -53,6 +53,20 @@ def profile_rate(quintic: bool, s: float) -> tuple[float, float]:
     if quintic:
         return s**3 * (10 - 15 * s + 6 * s * s), 30 * s * s * (1 - s) ** 2
     return 3 * s * s - 2 * s**3, 6 * s * (1 - s)
+
+
+def profile_rate_grid(quintic: bool, s: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """:func:`profile_rate` over an array of ``s`` (the same operations per element)."""
+    inside = np.clip(s, 0.0, 1.0)
+    if quintic:
+        p = inside**3 * (10 - 15 * inside + 6 * inside * inside)
+        dp = 30 * inside * inside * (1 - inside) ** 2
+    else:
+        p = 3 * inside * inside - 2 * inside**3
+        dp = 6 * inside * (1 - inside)
+    p = np.where(s <= 0.0, 0.0, np.where(s >= 1.0, 1.0, p))
+    dp = np.where((s <= 0.0) | (s >= 1.0), 0.0, dp)
+    return p, dp
 
 
 class MoveSpec(BaseModel):
@@ -146,6 +160,18 @@ class EndEffectorTask:
         v = [0.0, 0.0, 0.0]
         for k, start, span, d, quintic in self.hot_moves:
             f, df = profile_rate(quintic, (t - start) / span)
+            p[k] += d * f
+            v[k] += d * df / span
+        return p, v
+
+    def pose_and_rate_grid(self, ts: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """:meth:`pose_and_rate` at every time of ``ts`` (s, shape (N,)): ``(ξ_d, ξ̇_d)``, each of
+        shape (3, N). The same sums in the same order, per element, with numpy."""
+        ts = np.asarray(ts, dtype=float)
+        p = np.repeat(np.asarray(self.xi0, dtype=float)[:, None], len(ts), axis=1)
+        v = np.zeros((3, len(ts)))
+        for k, start, span, d, quintic in self.hot_moves:
+            f, df = profile_rate_grid(quintic, (ts - start) / span)
             p[k] += d * f
             v[k] += d * df / span
         return p, v

@@ -29,7 +29,9 @@ def test_solution_values_equal_the_solutions_own(method: str) -> None:
     )
     ts = np.concatenate([np.linspace(0.0, 5.0, 301), run.t])  # step ends included
     np.testing.assert_allclose(solution_values(run.sol, ts), run.sol(ts), rtol=0, atol=1e-14)
-    assert (rk_stack(run.sol) is not None) == (method in ("RK23", "RK45"))
+    if method == "DOP853":  # SciPy's own operations, in its order
+        np.testing.assert_array_equal(solution_values(run.sol, ts), run.sol(ts))
+    assert (rk_stack(run.sol) is not None) == (method in ("RK23", "RK45", "DOP853"))
 
 
 def test_piecewise_dense_picks_each_piece() -> None:
@@ -92,11 +94,11 @@ def test_step_spans_of_other_methods_are_none() -> None:
     assert step_spans(run.sol) is None
 
 
-@pytest.mark.parametrize("method", ["RK23", "RK45", "DOP853"])
+@pytest.mark.parametrize("method", ["RK23", "RK45", "DOP853", "Radau"])
 def test_many_segments_are_evaluated_together_as_one_by_one(method: str) -> None:
     """Consecutive segments (one of them in two pieces, another a single step) at points
     strictly inside each, piece and step boundaries included: the same values as each
-    segment's own dense output; ``None`` for a method without the RK form."""
+    segment's own dense output (DOP853: bit for bit SciPy's); ``None`` for other methods."""
     from hybrid_automata.dense_output import many_segments_values
 
     def run(t0: float, y0: np.ndarray, t1: float, max_step: float = 0.4) -> object:
@@ -117,13 +119,16 @@ def test_many_segments_are_evaluated_together_as_one_by_one(method: str) -> None
         np.array([2.95, 2.999]),
     ]
     found = many_segments_values(denses, points)
-    if method == "DOP853":
+    if method == "Radau":
         assert found is None
         return
     assert found is not None and len(found) == 3
     for dense, ts, values in zip(denses, points, found, strict=True):
         own = solution_values(dense, ts) if hasattr(dense, "ts") else dense(ts)
         np.testing.assert_array_equal(values, own.T)
+        if method == "DOP853":
+            scipy_own = np.array([dense(float(t)) for t in ts])  # SciPy's interpolant, point by point
+            np.testing.assert_array_equal(values, scipy_own)
 
 
 @pytest.mark.parametrize("method", ["RK23", "RK45", "DOP853", "Radau", "LSODA"])

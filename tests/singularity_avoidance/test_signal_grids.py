@@ -54,3 +54,20 @@ def test_joint_rates_grid_refuses_a_singular_column() -> None:
                          np.concatenate([chain.posture({"q2": 0.0}), plans])])
     with pytest.raises(ValueError, match="singular"):
         SignalGrids(dyn).joint_rates("s", np.array([0.1, 0.2]), Y)
+
+
+def test_joint_rates_are_kept_for_several_grids() -> None:
+    """A property asks for the rates one joint at a time, each over every location's samples
+    in turn: the rates of each of a run's grids are computed once, and equal a fresh
+    computation."""
+    chain = paper_2p4r()
+    dyn = AvoidanceDynamics(_case_study(chain, ("q1", "q2", "q3")))
+    plans = np.tile([0.0, 0.0, 0.0, 0.0, 0.0, 1.0], chain.n)
+    y0 = np.concatenate([chain.initial_posture, plans])
+    grids = [(np.array([0.1 * k, 0.1 * k + 0.05]), np.column_stack([y0, y0 + 1e-3 * k])) for k in range(3)]
+    grids_fn = SignalGrids(dyn)
+    first = [grids_fn.joint_rates("s", ts, Y) for ts, Y in grids]
+    again = [grids_fn.joint_rates("s", ts.copy(), Y.copy()) for ts, Y in grids]  # equal content
+    assert all(a is b for a, b in zip(first, again, strict=True))
+    for (ts, Y), rates in zip(grids, first, strict=True):
+        np.testing.assert_array_equal(SignalGrids(dyn).joint_rates("s", ts, Y), rates)

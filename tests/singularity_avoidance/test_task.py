@@ -138,3 +138,30 @@ def test_hot_path_pose_and_rate_equal_evaluate_bit_for_bit(kind: str) -> None:
         p, v = task.pose_and_rate(float(t))
         want_p, want_v, _ = task.evaluate(float(t))
         assert p == want_p.tolist() and v == want_v.tolist()
+
+
+@pytest.mark.parametrize("kind", ["quintic", "cubic"])
+def test_pose_and_rate_grid_equals_the_point_version(kind: str) -> None:
+    """The grid version over times before, inside and after overlapping moves, the moves'
+    ends included: the point version's values to round-off (numpy's ``**`` is not C's
+    ``pow``), exactly where a move has not started or has ended."""
+    spec = TaskSpec.model_validate({
+        "duration": 25.0,
+        "moves": [
+            {"coordinate": "xe", "displacement": 2.0, "start": 0.0, "end": 10.0, "profile": kind},
+            {"coordinate": "ye", "displacement": -1.5, "start": 12.5, "end": 22.5, "profile": kind},
+            {"coordinate": "xe", "displacement": 0.3, "start": 5.0, "end": 7.0, "profile": kind},
+        ],
+    })
+    task = EndEffectorTask.from_spec(spec, XI0)
+    times = np.concatenate([np.linspace(-1.0, 26.0, 541), [0.0, 5.0, 7.0, 10.0, 12.5, 22.5, 25.0]])
+    p, v = task.pose_and_rate_grid(times)
+    assert p.shape == v.shape == (3, len(times))
+    want = [task.pose_and_rate(float(t)) for t in times]
+    want_p = np.array([w[0] for w in want]).T
+    want_v = np.array([w[1] for w in want]).T
+    np.testing.assert_allclose(p, want_p, rtol=1e-15, atol=1e-15)
+    np.testing.assert_allclose(v, want_v, rtol=1e-14, atol=1e-15)
+    resting = (times <= 0.0) | (times >= 22.5)
+    np.testing.assert_array_equal(p[:, resting], want_p[:, resting])
+    np.testing.assert_array_equal(v[:, resting], want_v[:, resting])
