@@ -24,7 +24,16 @@ import numpy as np
 from numpy.typing import NDArray
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-__all__ = ["COORDINATES", "EndEffectorTask", "Move", "MoveSpec", "TaskSpec", "profile", "profile_rate", "profile_rate_grid"]
+__all__ = [
+    "COORDINATES",
+    "EndEffectorTask",
+    "Move",
+    "MoveSpec",
+    "TaskSpec",
+    "profile",
+    "profile_rate",
+    "profile_rate_grid",
+]
 
 FloatArray = NDArray[np.float64]
 

@@ -33,7 +33,7 @@ from .limits import MAX_SPEC_CHARS
 from .overrides import apply_overrides
 from .schema import SimulationSpec
 from .validation import validate_document, validation_messages
-from .yaml_source import Path, SourceMap, load_yaml, plain
+from .yaml_source import Path, SourceMap, load_yaml
 
 __all__ = [
     "LoadedSpec",
@@ -131,7 +131,8 @@ _PARSED: dict[tuple[str, str], tuple[Any, SourceMap]] = {}
 
 
 def _parsed(text: str, filename: str) -> tuple[Any, SourceMap]:
-    """``load_yaml(text, filename)``, memoised; the data is handed out as a fresh copy."""
+    """``load_yaml(text, filename)``, memoised. The data is the memo's own: the caller must not
+    change it (:func:`~.overrides.apply_overrides` works on a copy)."""
     key = (filename, text)
     hit = _PARSED.get(key)
     if hit is None:
@@ -139,7 +140,7 @@ def _parsed(text: str, filename: str) -> tuple[Any, SourceMap]:
         if len(_PARSED) >= 16:
             _PARSED.clear()  # (safe against other threads loading specs meanwhile)
         _PARSED[key] = hit
-    return plain(hit[0]), hit[1]
+    return hit[0], hit[1]
 
 
 def load_spec(

@@ -13,11 +13,13 @@ number of jobs, and results are merged in unit order: ``--jobs 2`` gives exactly
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import math
 import multiprocessing
 import sys
 import threading
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from typing import Any
@@ -262,6 +264,23 @@ def _worker_context() -> Any:
     return multiprocessing.get_context("spawn")
 
 
+@contextlib.contextmanager
+def _heap_frozen() -> Iterator[None]:
+    """The objects alive now kept out of garbage collections until the block ends
+    (:func:`gc.freeze`; the objects made meanwhile are collected as usual).
+
+    A campaign's process holds a loaded spec's modules and compiled code, about 10⁵ objects,
+    and hypothesis' first run in a process calls :func:`gc.collect` (when it registers its
+    random generator), about 0.1 s over such a heap; a forked worker makes that call again
+    over the heap it inherited. Freezing before the workers are forked, the stdlib's
+    documented step for ``fork``, spares both, and the parent's own collections too."""
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
+
+
 def run_campaign(
     plan: Plan,
     *,
@@ -295,10 +314,12 @@ def run_campaign(
         results, failures = run_units_on_dask(units, dask, progress=done_cb)
     elif jobs <= 1 or len(units) == 1:
         tick = (lambda: progress(1)) if progress is not None else None
-        for k, unit in enumerate(units):
-            results[k] = run_unit(unit, tick)
+        with _heap_frozen():
+            for k, unit in enumerate(units):
+                results[k] = run_unit(unit, tick)
     else:
-        with ProcessPoolExecutor(max_workers=min(jobs, len(units)), mp_context=_worker_context()) as pool:
+        with _heap_frozen(), ProcessPoolExecutor(max_workers=min(jobs, len(units)),
+                                                 mp_context=_worker_context()) as pool:
             futures: dict[Future[list[SearchResult]], int] = {
                 pool.submit(run_unit, u): k for k, u in enumerate(units)
             }

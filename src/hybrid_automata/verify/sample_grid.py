@@ -62,29 +62,32 @@ class SampleGrid:
         bounds = np.searchsorted(owner, np.arange(len(segments) + 1))
         seg_j = np.array([seg.j for seg in segments], dtype=np.int64)
         seg_loc = np.array([index[seg.location] for seg in segments], dtype=np.int64)
-        ts: list[FloatArray] = []
-        ys: list[FloatArray] = []
-        js: list[IntArray] = []
-        segs: list[IntArray] = []
-        locs: list[IntArray] = []
-        for k in range(len(segments)):
-            if k >= 1 and k - 1 < len(traj.jumps):
-                jp = traj.jumps[k - 1]
-                ts.append(np.array([jp.t, jp.t]))
-                ys.append(np.array([[float(jp.state_before[v]) for v in traj.variables],
-                                    [float(jp.state_after[v]) for v in traj.variables]]).reshape(2, nv))
-                js.append(np.array([jp.j - 1, jp.j], dtype=np.int64))
-                segs.append(np.array([-1, -1], dtype=np.int64))
-                locs.append(np.array([index[jp.source], index[jp.target]], dtype=np.int64))
-            part = slice(int(bounds[k]), int(bounds[k + 1]))
-            ts.append(times[part])
-            ys.append(states[part])
-            js.append(seg_j[owner[part]])
-            segs.append(owner[part])
-            locs.append(seg_loc[owner[part]])
-        return cls(np.concatenate(ts), np.vstack(ys), np.concatenate(js).astype(np.int64),
-                   np.concatenate(segs).astype(np.int64), np.concatenate(locs).astype(np.int64),
-                   tuple(index))
+        # Jump k - 1 puts its two sides (before, after) in front of segment k's samples.
+        jumps = traj.jumps[: max(min(len(traj.jumps), len(segments) - 1), 0)]
+        n_jumps = len(jumps)
+        size = len(times) + 2 * n_jumps
+        at_sample = np.arange(len(times)) + 2 * np.minimum(owner, n_jumps)
+        before = bounds[1 : n_jumps + 1] + 2 * np.arange(n_jumps)
+        sides = np.concatenate([before, before + 1])
+        t = np.empty(size)
+        t[at_sample] = times
+        t[sides] = np.tile(np.array([jp.t for jp in jumps], dtype=float), 2)
+        y = np.empty((size, nv))
+        y[at_sample] = states
+        y[sides] = np.array([[jp.state_before[v] for v in traj.variables] for jp in jumps]
+                            + [[jp.state_after[v] for v in traj.variables] for jp in jumps],
+                            dtype=float).reshape(2 * n_jumps, nv)
+        j = np.empty(size, dtype=np.int64)
+        j[at_sample] = seg_j[owner]
+        jump_j = np.array([jp.j for jp in jumps], dtype=np.int64)
+        j[sides] = np.concatenate([jump_j - 1, jump_j])
+        seg = np.full(size, -1, dtype=np.int64)
+        seg[at_sample] = owner
+        loc = np.empty(size, dtype=np.int64)
+        loc[at_sample] = seg_loc[owner]
+        loc[sides] = np.array([index[jp.source] for jp in jumps] + [index[jp.target] for jp in jumps],
+                              dtype=np.int64)
+        return cls(t, y, j, seg, loc, tuple(index))
 
 
 def _grid_points(
