@@ -2,11 +2,14 @@
 
 For each spec it first runs the campaign in this process (``jobs=1``) counting the
 simulations it makes (every distinct example, shrinking included; properties share runs),
-then times the same campaign with ``--jobs 1`` and ``--jobs 2`` (spawned processes; same
+then times the same campaign with ``--jobs 1`` and ``--jobs 2`` (worker processes; same
 units, same simulations). The plain baseline is a minimal hand-written ``solve_ivp`` loop of
-the bouncing ball (terminal event on impact, reset, restart; same tolerances and end
-time) over the same drop heights, restitutions and numbers of impacts, in one process.
-Medians of ``--repeat`` interleaved rounds.
+the bouncing ball (terminal event on impact, reset, restart; the spec's method and
+tolerances, the simulator's default step bound ``t_end / 100``, dense output) over the same
+drop heights and restitutions, in one process: it stops after the project's number of
+impacts where the project's run ended ``zeno``, and at ``t_end`` otherwise, as the project's
+run did. Medians of ``--repeat`` interleaved rounds; the last line gives each rate as a
+fraction of the hand loop's, the figure that does not move with the machine's speed.
 
 Run: ``python benchmarks/bench_verify.py [--specs ball,case] [--examples 50] [--repeat 3]``
 """
@@ -22,6 +25,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import hybrid_automata.verify.search as search_module
+from hybrid_automata.spec import load_spec
 from hybrid_automata.verify import load_plan, run_campaign
 from hybrid_automata.verify.search import clear_cache
 
@@ -30,17 +34,18 @@ SPECS = {"ball": "specs/bouncing_ball.yaml", "case": "specs/fig3_three_states.ya
 
 def count_simulations(
     path: str, examples: int, seed: int, batch_size: int | None
-) -> list[tuple[float, float, int]]:
-    """The campaign's simulations: ``(x0, e, jumps)`` of each (``x0``/``e`` NaN where the
-    automaton has no such name)."""
+) -> list[tuple[float, float, int, bool]]:
+    """The campaign's simulations: ``(x0, e, jumps, zeno)`` of each (``x0``/``e`` NaN where
+    the automaton has no such name; ``zeno``: whether the run ended so)."""
     plan = load_plan(path)
     real = search_module.simulate
-    runs: list[tuple[float, float, int]] = []
+    runs: list[tuple[float, float, int, bool]] = []
 
     def counting(automaton: Any, *a: Any, **k: Any) -> Any:
         traj = real(automaton, *a, **k)
         x0 = float(automaton.initial_state.get("x", np.nan))
-        runs.append((x0, float(automaton.parameters.get("e", np.nan)), len(traj.jumps)))
+        runs.append((x0, float(automaton.parameters.get("e", np.nan)), len(traj.jumps),
+                     traj.termination.cause == "zeno"))
         return traj
 
     search_module.simulate = counting  # type: ignore[assignment]
@@ -60,9 +65,12 @@ def campaign_time(path: str, examples: int, seed: int, batch_size: int | None, j
     return time.perf_counter() - t0
 
 
-def hand_ball(h0: float, e: float, jumps_max: int, g: float = 9.81, t_end: float = 10.0) -> int:
-    """The bouncing ball by hand: integrate to the impact, reset; ``jumps_max`` impacts (the
-    project's run of the same drop: same work) or ``t_end``."""
+def hand_ball(
+    h0: float, e: float, stop_after: int | None, *, g: float, t_end: float, rtol: float, atol: float
+) -> int:
+    """The bouncing ball by hand: integrate to the impact, reset, restart; stop after
+    ``stop_after`` impacts (the project's zeno run of the same drop: the same work) or at
+    ``t_end``. The spec's tolerances and the simulator's default step bound, dense output."""
 
     def rhs(_t: float, y: np.ndarray) -> list[float]:
         return [y[1], -g]
@@ -73,8 +81,9 @@ def hand_ball(h0: float, e: float, jumps_max: int, g: float = 9.81, t_end: float
     impact.terminal = True  # type: ignore[attr-defined]
     impact.direction = -1  # type: ignore[attr-defined]
     t, y, jumps = 0.0, np.array([h0, 0.0]), 0
-    while t < t_end and jumps < jumps_max:
-        sol = solve_ivp(rhs, (t, t_end), y, events=impact, rtol=1e-10, atol=1e-12, dense_output=True)
+    while t < t_end and (stop_after is None or jumps < stop_after):
+        sol = solve_ivp(rhs, (t, t_end), y, events=impact, rtol=rtol, atol=atol, max_step=t_end / 100,
+                        dense_output=True)
         if sol.status != 1:
             break
         t = float(sol.t_events[0][0])
@@ -97,6 +106,10 @@ def main() -> None:
         n = args.examples if key == "ball" else args.case_examples
         batch = max(1, n // 4)
         runs = count_simulations(path, n, args.seed, batch)
+        spec = load_spec(path)
+        opt = spec.options
+        nominal = {"g": float(spec.automaton.parameters.get("g", 9.81)), "t_end": opt.t_end,
+                   "rtol": opt.rtol, "atol": opt.atol}
         sims = len(runs)
         times: dict[str, list[float]] = {"jobs 1": [], "jobs 2": [], "hand loop": []}
         for _ in range(args.repeat):
@@ -104,8 +117,8 @@ def main() -> None:
             times["jobs 2"].append(campaign_time(path, n, args.seed, batch, 2))
             if key == "ball":
                 t0 = time.perf_counter()
-                for h0, e, jumps in runs:
-                    hand_ball(h0, e, jumps)
+                for h0, e, jumps, zeno in runs:
+                    hand_ball(h0, e, jumps if zeno else None, **nominal)
                 times["hand loop"].append(time.perf_counter() - t0)
         print(f"{path}: --examples {n} --batch-size {batch} --seed {args.seed}: {sims} simulations, "
               f"{sum(r[2] for r in runs)} jumps")
@@ -113,6 +126,10 @@ def main() -> None:
             if ts:
                 med = statistics.median(ts)
                 print(f"  {name:10s} {med:7.2f} s  {sims / med:7.1f} simulations/s")
+        if times["hand loop"]:
+            hand = statistics.median(times["hand loop"])
+            print("  rate / hand loop's: " + ", ".join(
+                f"{name} {hand / statistics.median(times[name]):.2f}" for name in ("jobs 1", "jobs 2")))
 
 
 if __name__ == "__main__":
