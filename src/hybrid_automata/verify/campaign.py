@@ -20,7 +20,7 @@ import multiprocessing
 import sys
 import threading
 from collections.abc import Callable, Iterator, Mapping, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -33,6 +33,8 @@ from .joint_search import search_properties
 from .properties import Property, build_property
 from .search import SearchResult, SpecBuilder, reproduce_command
 from .section import Path, Varied, VerifySection, check_names, parse_verify_section
+from .shrink_phase import run_shrink, shrink_units, with_shrunk
+from .worker_pool import map_in_pool
 
 __all__ = [
     "BATCH_SEED_STRIDE",
@@ -46,6 +48,7 @@ __all__ = [
     "load_plan",
     "make_units",
     "merge_results",
+    "plan_for",
     "run_campaign",
     "run_unit",
 ]
@@ -149,6 +152,9 @@ class WorkUnit:
     overrides: tuple[tuple[str, str], ...] = ()
     t_end: float | None = None
     search: str = "random"
+    #: Whether the unit shrinks its failures itself; a campaign's units do not, it shrinks the
+    #: reported ones afterwards (:mod:`.shrink_phase`).
+    shrink: bool = True
 
 
 #: Batches a search is cut into when no batch size is given (fixed, so that ``--jobs`` never
@@ -157,11 +163,13 @@ DEFAULT_BATCHES = 4
 
 
 def make_units(
-    plan: Plan, examples: int, seed: int, batch_size: int | None = None, search: str = "random"
+    plan: Plan, examples: int, seed: int, batch_size: int | None = None, search: str = "random",
+    shrink: bool = True,
 ) -> list[WorkUnit]:
     """Units in a fixed order (by batch): ``batch_size`` examples each, or ``examples`` cut into
     :data:`DEFAULT_BATCHES` batches. Batch ``k`` searches with seed ``seed + k *
-    BATCH_SEED_STRIDE``; ``search`` is ``random`` or ``guided``."""
+    BATCH_SEED_STRIDE``; ``search`` is ``random`` or ``guided``; ``shrink``: whether each
+    unit shrinks its failures."""
     if search not in SEARCHES:
         raise InvalidOptionError(f"--search must be one of {', '.join(SEARCHES)}, got {search!r}")
     size = batch_size if batch_size is not None else math.ceil(examples / DEFAULT_BATCHES)
@@ -169,7 +177,7 @@ def make_units(
     n_batches = math.ceil(examples / size)
     return [
         WorkUnit(plan.spec_path, k, min(size, examples - k * size), seed + k * BATCH_SEED_STRIDE,
-                 plan.overrides, plan.t_end, search)
+                 plan.overrides, plan.t_end, search, shrink)
         for k in range(n_batches)
     ]
 
@@ -177,18 +185,24 @@ def make_units(
 _PLANS: dict[tuple[str, tuple[tuple[str, str], ...], float | None], Plan] = {}
 
 
-def run_unit(unit: WorkUnit, progress: Callable[[], None] | None = None) -> list[SearchResult]:
-    """Search one batch for every property (in spec order; the examples drawn once for all of
-    them, :mod:`~.joint_search`, and each run simulated once). A top-level function: safe to
-    pickle and to run in a spawned process or on a Dask worker."""
+def plan_for(unit: WorkUnit) -> Plan:
+    """The plan of ``unit``'s spec, loaded once per process."""
     key = (unit.spec_path, unit.overrides, unit.t_end)
     plan = _PLANS.get(key)
     if plan is None:
         plan = load_plan(unit.spec_path, dict(unit.overrides), unit.t_end)
         _PLANS[key] = plan
+    return plan
+
+
+def run_unit(unit: WorkUnit, progress: Callable[[], None] | None = None) -> list[SearchResult]:
+    """Search one batch for every property (in spec order; the examples drawn once for all of
+    them, :mod:`~.joint_search`, and each run simulated once). A top-level function: safe to
+    pickle and to run in a spawned process or on a Dask worker."""
+    plan = plan_for(unit)
     return search_properties(plan.properties, plan.builder, plan.varied, examples=unit.examples,
                              seed=unit.seed, constants=plan.section.constants, progress=progress,
-                             search=unit.search)
+                             search=unit.search, shrink=unit.shrink)
 
 
 @dataclass(frozen=True)
@@ -292,50 +306,48 @@ def run_campaign(
     search: str = "random",
     dask: str | None = None,
 ) -> CampaignResult:
-    """Check every property of ``plan``: in this process (``jobs=1``), in ``jobs`` spawned
-    worker processes, or on Dask (``dask``: a scheduler address or ``local[:N]``, see
+    """Check every property of ``plan``: in this process (``jobs=1``), in ``jobs`` worker
+    processes, or on Dask (``dask``: a scheduler address or ``local[:N]``, see
     :mod:`.dask_backend`). The report does not depend on which.
 
-    ``progress(n)`` is called with the number of examples just completed. A unit that fails
-    (an error in a worker, retried once locally, ``retries=2`` on Dask) is reported in
-    ``CampaignResult.failures``.
+    Two phases on the same executor: the units search without shrinking, then each refuted
+    property's reported counterexample (its lowest failing batch's) is shrunk
+    (:mod:`.shrink_phase`). ``progress(n)`` is called with the number of examples just
+    completed. A unit that fails (an error in a worker, retried once locally, ``retries=2`` on
+    Dask) is reported in ``CampaignResult.failures``; a shrink that fails keeps the example
+    as drawn and is reported the same way.
     """
     n = examples if examples is not None else plan.section.examples
     s = seed if seed is not None else plan.section.seed
-    units = make_units(plan, n, s, batch_size, search)
+    units = make_units(plan, n, s, batch_size, search, shrink=False)
     _PLANS.setdefault((plan.spec_path, plan.overrides, plan.t_end), plan)
-    results: list[list[SearchResult] | None] = [None] * len(units)
-    failures: list[UnitFailure] = []
     per_unit = len(plan.properties)
+    results: list[Any]
     if dask is not None:
-        from .dask_backend import run_units_on_dask
+        from .dask_backend import dask_client, map_on_dask
 
         done_cb = (lambda k: progress(units[k].examples * per_unit)) if progress is not None else None
-        results, failures = run_units_on_dask(units, dask, progress=done_cb)
+        with dask_client(dask) as client:
+            results, failures = map_on_dask(client, run_unit, units, progress=done_cb)
+            tasks = shrink_units(units, results)
+            shrunk, shrink_failures = map_on_dask(client, run_shrink, tasks)
     elif jobs <= 1 or len(units) == 1:
         tick = (lambda: progress(1)) if progress is not None else None
         with _heap_frozen():
-            for k, unit in enumerate(units):
-                results[k] = run_unit(unit, tick)
+            results = [run_unit(unit, tick) for unit in units]
+            failures = []
+            tasks = shrink_units(units, results)
+            shrunk, shrink_failures = [run_shrink(t) for t in tasks], []
     else:
+        done = (lambda k: progress(units[k].examples * per_unit)) if progress is not None else None
         with _heap_frozen(), ProcessPoolExecutor(max_workers=min(jobs, len(units)),
                                                  mp_context=_worker_context()) as pool:
-            futures: dict[Future[list[SearchResult]], int] = {
-                pool.submit(run_unit, u): k for k, u in enumerate(units)
-            }
-            for fut in as_completed(futures):
-                k = futures[fut]
-                try:
-                    results[k] = fut.result()
-                except Exception as exc:
-                    try:
-                        results[k] = run_unit(units[k])
-                    except Exception as again:
-                        failures.append(UnitFailure(units[k].batch, f"{type(again).__name__}: {again}"
-                                                    f" (first attempt: {type(exc).__name__}: {exc})"))
-                if progress is not None:
-                    progress(units[k].examples * per_unit)
+            results, failures = map_in_pool(pool, run_unit, units, done)
+            tasks = shrink_units(units, results)
+            shrunk, shrink_failures = map_in_pool(pool, run_shrink, tasks)
+    results = with_shrunk(units, results, tasks, shrunk)
     ok = [(u, r) for u, r in zip(units, results, strict=True) if r is not None]
     verdicts = merge_results(plan, [u for u, _ in ok], [r for _, r in ok])
-    failures.sort(key=lambda f: f.batch)
+    failures = sorted([*failures, *(UnitFailure(f.batch, f"shrinking a counterexample failed: {f.error}")
+                                    for f in shrink_failures)], key=lambda f: f.batch)
     return CampaignResult(plan.spec_path, s, n, tuple(verdicts), failures=tuple(failures))
