@@ -122,8 +122,9 @@ def test_invalid_moves_are_rejected(move: dict[str, object], message: str) -> No
         MoveSpec.model_validate(move)
 
 
-@pytest.mark.parametrize("kind", ["quintic", "cubic"])
-def test_hot_path_pose_and_rate_equal_evaluate_bit_for_bit(kind: str) -> None:
+def _overlapping_moves(kind: str) -> tuple[EndEffectorTask, np.ndarray]:
+    """A task of three moves (two of them overlapping on x_e) and times before, inside and
+    after them, the moves' ends included."""
     spec = TaskSpec.model_validate({
         "duration": 25.0,
         "moves": [
@@ -132,8 +133,13 @@ def test_hot_path_pose_and_rate_equal_evaluate_bit_for_bit(kind: str) -> None:
             {"coordinate": "xe", "displacement": 0.3, "start": 5.0, "end": 7.0, "profile": kind},
         ],
     })
-    task = EndEffectorTask.from_spec(spec, XI0)
     times = np.concatenate([np.linspace(-1.0, 26.0, 541), [0.0, 5.0, 7.0, 10.0, 12.5, 22.5, 25.0]])
+    return EndEffectorTask.from_spec(spec, XI0), times
+
+
+@pytest.mark.parametrize("kind", ["quintic", "cubic"])
+def test_hot_path_pose_and_rate_equal_evaluate_bit_for_bit(kind: str) -> None:
+    task, times = _overlapping_moves(kind)
     for t in times:
         p, v = task.pose_and_rate(float(t))
         want_p, want_v, _ = task.evaluate(float(t))
@@ -145,16 +151,7 @@ def test_pose_and_rate_grid_equals_the_point_version(kind: str) -> None:
     """The grid version over times before, inside and after overlapping moves, the moves'
     ends included: the point version's values to round-off (numpy's ``**`` is not C's
     ``pow``), exactly where a move has not started or has ended."""
-    spec = TaskSpec.model_validate({
-        "duration": 25.0,
-        "moves": [
-            {"coordinate": "xe", "displacement": 2.0, "start": 0.0, "end": 10.0, "profile": kind},
-            {"coordinate": "ye", "displacement": -1.5, "start": 12.5, "end": 22.5, "profile": kind},
-            {"coordinate": "xe", "displacement": 0.3, "start": 5.0, "end": 7.0, "profile": kind},
-        ],
-    })
-    task = EndEffectorTask.from_spec(spec, XI0)
-    times = np.concatenate([np.linspace(-1.0, 26.0, 541), [0.0, 5.0, 7.0, 10.0, 12.5, 22.5, 25.0]])
+    task, times = _overlapping_moves(kind)
     p, v = task.pose_and_rate_grid(times)
     assert p.shape == v.shape == (3, len(times))
     want = [task.pose_and_rate(float(t)) for t in times]
