@@ -33,8 +33,8 @@ from .joint_search import search_properties
 from .properties import Property, build_property
 from .search import SearchResult, SpecBuilder, reproduce_command
 from .section import Path, Varied, VerifySection, check_names, parse_verify_section
-from .shrink_phase import run_shrink, shrink_units, with_shrunk
-from .worker_pool import map_in_pool
+from .shrink_phase import ShrinkScheduler, ShrinkUnit, run_shrink, shrink_units, with_shrunk
+from .worker_pool import Job, drain
 
 __all__ = [
     "BATCH_SEED_STRIDE",
@@ -295,6 +295,42 @@ def _heap_frozen() -> Iterator[None]:
         gc.unfreeze()
 
 
+def _in_pool(
+    pool: ProcessPoolExecutor, workers: int, units: Sequence[WorkUnit], unit_done: Callable[[WorkUnit], None]
+) -> tuple[list[Any], list[UnitFailure], list[ShrinkUnit], list[Any], list[UnitFailure]]:
+    """Both phases of a campaign on ``pool``: the units in batch order, and each shrink as
+    soon as it is decided (:class:`~.shrink_phase.ShrinkScheduler`), ahead of the units still
+    waiting, so that a long shrink overlaps the last units. ``unit_done(unit)`` is called as
+    each unit finishes. Returns the units' results and failures, the shrink units, their
+    results and failures."""
+    scheduler = ShrinkScheduler(units)
+    position = {u.batch: k for k, u in enumerate(units)}
+    results: list[Any] = [None] * len(units)
+    tasks: list[ShrinkUnit] = []
+    shrunk: list[Any] = []
+    failures: list[UnitFailure] = []
+    shrink_failures: list[UnitFailure] = []
+
+    def done(job: Job, result: Any, error: str | None) -> list[Job]:
+        if isinstance(job.task, ShrinkUnit):
+            tasks.append(job.task)
+            shrunk.append(result)
+            if error is not None:
+                shrink_failures.append(UnitFailure(job.task.batch, error))
+            return []
+        unit: WorkUnit = job.task
+        results[position[unit.batch]] = result
+        if error is not None:
+            failures.append(UnitFailure(unit.batch, error))
+        unit_done(unit)
+        return [Job(run_shrink, t) for t in scheduler.unit_done(unit, result)]
+
+    drain(pool, workers, [Job(run_unit, u) for u in units], done)
+    failures.sort(key=lambda f: f.batch)
+    shrink_failures.sort(key=lambda f: f.batch)
+    return results, failures, tasks, shrunk, shrink_failures
+
+
 def run_campaign(
     plan: Plan,
     *,
@@ -312,10 +348,11 @@ def run_campaign(
 
     Two phases on the same executor: the units search without shrinking, then each refuted
     property's reported counterexample (its lowest failing batch's) is shrunk
-    (:mod:`.shrink_phase`). ``progress(n)`` is called with the number of examples just
-    completed. A unit that fails (an error in a worker, retried once locally, ``retries=2`` on
-    Dask) is reported in ``CampaignResult.failures``; a shrink that fails keeps the example
-    as drawn and is reported the same way.
+    (:mod:`.shrink_phase`; with ``jobs``, each shrink as soon as it is decided).
+    ``progress(n)`` is called with the number of examples just completed. A unit that fails
+    (an error in a worker, retried once locally, ``retries=2`` on Dask) is reported in
+    ``CampaignResult.failures``; a shrink that fails keeps the example as drawn and is
+    reported the same way.
     """
     n = examples if examples is not None else plan.section.examples
     s = seed if seed is not None else plan.section.seed
@@ -339,12 +376,14 @@ def run_campaign(
             tasks = shrink_units(units, results)
             shrunk, shrink_failures = [run_shrink(t) for t in tasks], []
     else:
-        done = (lambda k: progress(units[k].examples * per_unit)) if progress is not None else None
-        with _heap_frozen(), ProcessPoolExecutor(max_workers=min(jobs, len(units)),
-                                                 mp_context=_worker_context()) as pool:
-            results, failures = map_in_pool(pool, run_unit, units, done)
-            tasks = shrink_units(units, results)
-            shrunk, shrink_failures = map_in_pool(pool, run_shrink, tasks)
+        workers = min(jobs, len(units))
+
+        def unit_done(unit: WorkUnit) -> None:
+            if progress is not None:
+                progress(unit.examples * per_unit)
+
+        with _heap_frozen(), ProcessPoolExecutor(max_workers=workers, mp_context=_worker_context()) as pool:
+            results, failures, tasks, shrunk, shrink_failures = _in_pool(pool, workers, units, unit_done)
     results = with_shrunk(units, results, tasks, shrunk)
     ok = [(u, r) for u, r in zip(units, results, strict=True) if r is not None]
     verdicts = merge_results(plan, [u for u, _ in ok], [r for _, r in ok])

@@ -27,7 +27,7 @@ from .search import SearchResult, Values
 if TYPE_CHECKING:
     from .campaign import WorkUnit
 
-__all__ = ["ShrinkUnit", "run_shrink", "shrink_units", "with_shrunk"]
+__all__ = ["ShrinkScheduler", "ShrinkUnit", "run_shrink", "shrink_units", "with_shrunk"]
 
 
 @dataclass(frozen=True)
@@ -57,6 +57,37 @@ def shrink_units(
             if not result.holds and result.counterexample is not None and i not in lowest:
                 lowest[i] = (unit, result)
     return [ShrinkUnit(unit, i, result) for i, (unit, result) in sorted(lowest.items())]
+
+
+class ShrinkScheduler:
+    """Decides each refuted property's :class:`ShrinkUnit` as soon as the units' results
+    allow, while other units still run: property ``i`` is decided once some batch ``b``
+    refutes it and every batch below ``b`` is done (holding it, or failed as a unit). The
+    units decided are those of :func:`shrink_units` over all results."""
+
+    def __init__(self, units: Sequence[WorkUnit]) -> None:
+        self._units = sorted(units, key=lambda u: u.batch)
+        self._done: dict[int, list[SearchResult] | None] = {}
+        self._decided: set[int] = set()
+
+    def unit_done(self, unit: WorkUnit, results: list[SearchResult] | None) -> list[ShrinkUnit]:
+        """Record ``unit``'s results (``None``: the unit failed) and return the shrink units
+        decided by them, in property order."""
+        self._done[unit.batch] = results
+        prefix = self._prefix()
+        found = shrink_units(prefix, [self._done[u.batch] for u in prefix])
+        fresh = [t for t in found if t.prop not in self._decided]
+        self._decided.update(t.prop for t in fresh)
+        return fresh
+
+    def _prefix(self) -> list[WorkUnit]:
+        """The units done so far with every lower batch done too."""
+        out = []
+        for unit in self._units:
+            if unit.batch not in self._done:
+                break
+            out.append(unit)
+        return out
 
 
 def run_shrink(task: ShrinkUnit) -> SearchResult:

@@ -1,41 +1,60 @@
-"""Running campaign tasks on a local process pool, a failed task retried once here."""
+"""Running campaign tasks on a local process pool, a failed task retried once here.
+
+:func:`drain` runs tasks that may add follow-ups as they finish (a campaign's shrinks,
+:mod:`.shrink_phase`): at most ``slots`` tasks are in the pool at once, so that a follow-up
+goes ahead of the tasks still waiting.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from concurrent.futures import Executor, Future, as_completed
+from collections import deque
+from collections.abc import Callable, Iterable
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
+from dataclasses import dataclass
 from typing import Any
 
-from .dask_backend import UnitFailure
-
-__all__ = ["map_in_pool"]
+__all__ = ["Job", "drain"]
 
 
-def map_in_pool(
+def _run_again(fn: Callable[[Any], Any], task: Any, first: BaseException) -> tuple[Any, str | None]:
+    """``fn(task)`` in this process after a worker's error ``first``: the result, or ``None``
+    and both errors."""
+    try:
+        return fn(task), None
+    except Exception as again:
+        return None, f"{type(again).__name__}: {again} (first attempt: {type(first).__name__}: {first})"
+
+
+@dataclass(frozen=True)
+class Job:
+    """``fn(task)``, to run in a pool."""
+
+    fn: Callable[[Any], Any]
+    task: Any
+
+
+def drain(
     pool: Executor,
-    fn: Callable[[Any], Any],
-    tasks: Sequence[Any],
-    progress: Callable[[int], None] | None = None,
-) -> tuple[list[Any | None], list[UnitFailure]]:
-    """``fn(task)`` for every task on ``pool``: the results aligned with ``tasks`` and the
-    failures in task order. A task that raises in a worker is run once more in this process;
-    if that raises too, its result is ``None`` and a :class:`~.dask_backend.UnitFailure`
-    (``task.batch``, both errors) says why. ``progress(k)`` is called with the index of each
-    task done."""
-    results: list[Any | None] = [None] * len(tasks)
-    failures: list[UnitFailure] = []
-    futures: dict[Future[Any], int] = {pool.submit(fn, task): k for k, task in enumerate(tasks)}
-    for fut in as_completed(futures):
-        k = futures[fut]
-        try:
-            results[k] = fut.result()
-        except Exception as exc:
+    slots: int,
+    jobs: Iterable[Job],
+    done: Callable[[Job, Any, str | None], Iterable[Job]],
+) -> None:
+    """Run ``jobs`` on ``pool``, at most ``slots`` at a time, in order. When a job finishes,
+    ``done(job, result, error)`` is called (``error``: ``None``, or why the job failed in a
+    worker and again in this process, its result then ``None``); the jobs it returns run
+    before those still waiting."""
+    waiting = deque(jobs)
+    running: dict[Future[Any], Job] = {}
+    while waiting or running:
+        while waiting and len(running) < max(slots, 1):
+            job = waiting.popleft()
+            running[pool.submit(job.fn, job.task)] = job
+        finished, _ = wait(running, return_when=FIRST_COMPLETED)
+        for fut in finished:
+            job = running.pop(fut)
+            error: str | None = None
             try:
-                results[k] = fn(tasks[k])
-            except Exception as again:
-                failures.append(UnitFailure(getattr(tasks[k], "batch", k), f"{type(again).__name__}: {again}"
-                                            f" (first attempt: {type(exc).__name__}: {exc})"))
-        if progress is not None:
-            progress(k)
-    failures.sort(key=lambda f: f.batch)
-    return results, failures
+                result = fut.result()
+            except Exception as exc:
+                result, error = _run_again(job.fn, job.task, exc)
+            waiting.extendleft(reversed(list(done(job, result, error))))

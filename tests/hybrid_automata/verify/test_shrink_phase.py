@@ -9,10 +9,9 @@ from pathlib import Path
 import pytest
 
 from conftest import FALSE_PROPERTY, TRUE_PROPERTIES, write_ball
-from hybrid_automata.verify import load_plan, make_units, report_dict, run_campaign, run_unit
-from hybrid_automata.verify import shrink_phase
+from hybrid_automata.verify import load_plan, make_units, report_dict, run_campaign, run_unit, shrink_phase
 from hybrid_automata.verify.search import clear_cache
-from hybrid_automata.verify.worker_pool import map_in_pool
+from hybrid_automata.verify.worker_pool import Job, drain
 
 #: A second property refuted in most batches (drop heights above 1 m bounce faster than 4.4 m/s).
 SECOND_FALSE = """\
@@ -73,21 +72,39 @@ def test_a_failed_shrink_keeps_the_example_as_drawn(two_false_spec: Path) -> Non
     assert kept[k4][4] != drawn[k4][4] and kept[k4][4].shrinks > 0  # shrunk
 
 
-def test_a_task_failing_twice_is_reported_not_lost() -> None:
+def test_a_task_failing_twice_is_reported_not_lost_and_follow_ups_go_first() -> None:
     calls: dict[int, int] = {}
+    order: list[int] = []
 
-    class Task:
-        def __init__(self, batch: int) -> None:
-            self.batch = batch
+    def flaky(batch: int) -> int:
+        calls[batch] = calls.get(batch, 0) + 1
+        if batch == 1 or (batch == 2 and calls[2] == 1):
+            raise RuntimeError(f"boom {batch}")
+        return 10 * batch
 
-    def flaky(task: Task) -> int:
-        calls[task.batch] = calls.get(task.batch, 0) + 1
-        if task.batch == 1 or (task.batch == 2 and calls[2] == 1):
-            raise RuntimeError(f"boom {task.batch}")
-        return 10 * task.batch
+    seen: dict[int, tuple[object, str | None]] = {}
 
-    with ThreadPoolExecutor(max_workers=2) as pool:
-        results, failures = map_in_pool(pool, flaky, [Task(0), Task(1), Task(2)])
-    assert results == [0, None, 20]  # batch 2 failed once, then passed on the retry
-    assert [f.batch for f in failures] == [1]
-    assert "boom 1" in failures[0].error and "first attempt" in failures[0].error
+    def done(job: Job, result: object, error: str | None) -> list[Job]:
+        seen[job.task] = (result, error)
+        order.append(job.task)
+        return [Job(flaky, 100)] if job.task == 0 else []  # a follow-up of the first task
+
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        drain(pool, 1, [Job(flaky, b) for b in (0, 1, 2, 3)], done)
+    assert order == [0, 100, 1, 2, 3]  # the follow-up ahead of the tasks still waiting
+    assert seen[2] == (20, None)  # failed once, then passed when run again
+    result, error = seen[1]
+    assert result is None and error is not None and "boom 1" in error and "first attempt" in error
+
+
+def test_the_scheduler_decides_a_shrink_once_every_lower_batch_is_done(two_false_spec: Path) -> None:
+    plan = load_plan(str(two_false_spec))
+    units = make_units(plan, 16, 5, batch_size=4, shrink=False)
+    drawn = [run_unit(u) for u in units]
+    scheduler = shrink_phase.ShrinkScheduler(units)
+    decided: list[tuple[int, int]] = []
+    for k in (3, 2, 1, 0):  # the units finish in reverse order
+        decided += [(t.prop, t.unit.batch) for t in scheduler.unit_done(units[k], drawn[k])]
+        if k:
+            assert not decided  # batch 0 is not done: nothing is decided yet
+    assert sorted(decided) == [(t.prop, t.unit.batch) for t in shrink_phase.shrink_units(units, drawn)]
