@@ -287,7 +287,11 @@ def _heap_frozen() -> Iterator[None]:
     and hypothesis' first run in a process calls :func:`gc.collect` (when it registers its
     random generator), about 0.1 s over such a heap; a forked worker makes that call again
     over the heap it inherited. Freezing before the workers are forked, the stdlib's
-    documented step for ``fork``, spares both, and the parent's own collections too."""
+    documented step for ``fork``, spares both, and the parent's own collections too. A heap
+    the caller has frozen already is left as it is."""
+    if gc.get_freeze_count():
+        yield
+        return
     gc.freeze()
     try:
         yield

@@ -53,3 +53,20 @@ def test_workers_are_forked_only_from_a_single_threaded_process() -> None:
     finally:
         stop.set()
         helper.join()
+
+
+def test_a_campaign_leaves_the_heap_unfrozen_and_a_callers_freeze_alone(mixed_spec: Path) -> None:
+    import gc
+
+    plan = load_plan(str(mixed_spec))
+    assert gc.get_freeze_count() == 0
+    run_campaign(plan, examples=2, seed=0, batch_size=1)
+    assert gc.get_freeze_count() == 0  # frozen while it ran, not after
+    gc.freeze()
+    try:
+        frozen = gc.get_freeze_count()
+        run_campaign(plan, examples=2, seed=0, batch_size=1)
+        # the caller's freeze is kept (less the frozen objects freed meanwhile by refcount)
+        assert gc.get_freeze_count() > frozen // 2
+    finally:
+        gc.unfreeze()
