@@ -8,18 +8,15 @@ Work is cut into :class:`WorkUnit` objects (spec path, a batch of examples with 
 
 Units are fixed by the spec, ``examples``, ``seed`` and ``batch_size`` alone, never by the
 number of jobs, and results are merged in unit order: ``--jobs 2`` gives exactly the verdicts
-(and counterexamples) of ``--jobs 1``.
+(and counterexamples) of ``--jobs 1``. A campaign's units do not shrink; the reported
+counterexamples are shrunk afterwards (:mod:`.shrink_phase`), on the same executor
+(:mod:`.local_run` for ``--jobs``, :mod:`.dask_backend` for ``--dask``).
 """
 
 from __future__ import annotations
 
-import contextlib
-import gc
 import math
-import multiprocessing
-import sys
-import threading
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any
@@ -30,11 +27,11 @@ from ..model import HybridAutomaton
 from ..spec.yaml_source import format_path
 from .dask_backend import UnitFailure
 from .joint_search import search_properties
+from .local_run import heap_frozen, run_in_pool, worker_context
 from .properties import Property, build_property
 from .search import SearchResult, SpecBuilder, reproduce_command
 from .section import Path, Varied, VerifySection, check_names, parse_verify_section
-from .shrink_phase import ShrinkScheduler, ShrinkUnit, run_shrink, shrink_units, with_shrunk
-from .worker_pool import Job, drain
+from .shrink_phase import run_shrink, shrink_units, with_shrunk
 
 __all__ = [
     "BATCH_SEED_STRIDE",
@@ -268,73 +265,6 @@ def merge_results(
     return verdicts
 
 
-def _worker_context() -> Any:
-    """``fork`` where it is safe (Linux, and this process runs a single Python thread): the
-    workers start with everything this process has imported and loaded, which is most of a
-    short campaign's cost under ``spawn``. Otherwise ``spawn`` (the units are spawn-safe;
-    macOS's system libraries do not survive ``fork``)."""
-    if sys.platform.startswith("linux") and threading.active_count() == 1:
-        return multiprocessing.get_context("fork")
-    return multiprocessing.get_context("spawn")
-
-
-@contextlib.contextmanager
-def _heap_frozen() -> Iterator[None]:
-    """The objects alive now kept out of garbage collections until the block ends
-    (:func:`gc.freeze`; the objects made meanwhile are collected as usual).
-
-    A campaign's process holds a loaded spec's modules and compiled code, about 10⁵ objects,
-    and hypothesis' first run in a process calls :func:`gc.collect` (when it registers its
-    random generator), about 0.1 s over such a heap; a forked worker makes that call again
-    over the heap it inherited. Freezing before the workers are forked, the stdlib's
-    documented step for ``fork``, spares both, and the parent's own collections too. A heap
-    the caller has frozen already is left as it is."""
-    if gc.get_freeze_count():
-        yield
-        return
-    gc.freeze()
-    try:
-        yield
-    finally:
-        gc.unfreeze()
-
-
-def _in_pool(
-    pool: ProcessPoolExecutor, workers: int, units: Sequence[WorkUnit], unit_done: Callable[[WorkUnit], None]
-) -> tuple[list[Any], list[UnitFailure], list[ShrinkUnit], list[Any], list[UnitFailure]]:
-    """Both phases of a campaign on ``pool``: the units in batch order, and each shrink as
-    soon as it is decided (:class:`~.shrink_phase.ShrinkScheduler`), ahead of the units still
-    waiting, so that a long shrink overlaps the last units. ``unit_done(unit)`` is called as
-    each unit finishes. Returns the units' results and failures, the shrink units, their
-    results and failures."""
-    scheduler = ShrinkScheduler(units)
-    position = {u.batch: k for k, u in enumerate(units)}
-    results: list[Any] = [None] * len(units)
-    tasks: list[ShrinkUnit] = []
-    shrunk: list[Any] = []
-    failures: list[UnitFailure] = []
-    shrink_failures: list[UnitFailure] = []
-
-    def done(job: Job, result: Any, error: str | None) -> list[Job]:
-        if isinstance(job.task, ShrinkUnit):
-            tasks.append(job.task)
-            shrunk.append(result)
-            if error is not None:
-                shrink_failures.append(UnitFailure(job.task.batch, error))
-            return []
-        unit: WorkUnit = job.task
-        results[position[unit.batch]] = result
-        if error is not None:
-            failures.append(UnitFailure(unit.batch, error))
-        unit_done(unit)
-        return [Job(run_shrink, t) for t in scheduler.unit_done(unit, result)]
-
-    drain(pool, workers, [Job(run_unit, u) for u in units], done)
-    failures.sort(key=lambda f: f.batch)
-    shrink_failures.sort(key=lambda f: f.batch)
-    return results, failures, tasks, shrunk, shrink_failures
-
-
 def run_campaign(
     plan: Plan,
     *,
@@ -374,7 +304,7 @@ def run_campaign(
             shrunk, shrink_failures = map_on_dask(client, run_shrink, tasks)
     elif jobs <= 1 or len(units) == 1:
         tick = (lambda: progress(1)) if progress is not None else None
-        with _heap_frozen():
+        with heap_frozen():
             results = [run_unit(unit, tick) for unit in units]
             failures = []
             tasks = shrink_units(units, results)
@@ -386,8 +316,9 @@ def run_campaign(
             if progress is not None:
                 progress(unit.examples * per_unit)
 
-        with _heap_frozen(), ProcessPoolExecutor(max_workers=workers, mp_context=_worker_context()) as pool:
-            results, failures, tasks, shrunk, shrink_failures = _in_pool(pool, workers, units, unit_done)
+        with heap_frozen(), ProcessPoolExecutor(max_workers=workers, mp_context=worker_context()) as pool:
+            results, failures, tasks, shrunk, shrink_failures = run_in_pool(pool, workers, units, run_unit,
+                                                                            unit_done)
     results = with_shrunk(units, results, tasks, shrunk)
     ok = [(u, r) for u, r in zip(units, results, strict=True) if r is not None]
     verdicts = merge_results(plan, [u for u, _ in ok], [r for _, r in ok])

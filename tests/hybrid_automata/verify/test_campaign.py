@@ -41,15 +41,15 @@ def test_workers_are_forked_only_from_a_single_threaded_process() -> None:
     import sys
     import threading
 
-    from hybrid_automata.verify.campaign import _worker_context
+    from hybrid_automata.verify.local_run import worker_context
 
     if sys.platform.startswith("linux") and threading.active_count() == 1:
-        assert _worker_context().get_start_method() == "fork"
+        assert worker_context().get_start_method() == "fork"
     stop = threading.Event()
     helper = threading.Thread(target=stop.wait)
     helper.start()
     try:
-        assert _worker_context().get_start_method() == "spawn"
+        assert worker_context().get_start_method() == "spawn"
     finally:
         stop.set()
         helper.join()
