@@ -3,6 +3,7 @@ to the counterexample the unit itself would have shrunk to."""
 
 from __future__ import annotations
 
+import pickle
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -66,6 +67,7 @@ def test_a_failed_shrink_keeps_the_example_as_drawn(two_false_spec: Path) -> Non
     drawn = [run_unit(u) for u in units]
     tasks = shrink_phase.shrink_units(units, drawn)
     assert [t.prop for t in tasks] == [3, 4]
+    assert pickle.loads(pickle.dumps(tasks[0])) == tasks[0]  # plain data, for spawn and Dask
     kept = shrink_phase.with_shrunk(units, drawn, tasks, [None, shrink_phase.run_shrink(tasks[1])])
     k3, k4 = (next(k for k, r in enumerate(drawn) if not r[i].holds) for i in (3, 4))
     assert kept[k3][3] == drawn[k3][3] and drawn[k3][3].shrinks == 0  # as drawn
