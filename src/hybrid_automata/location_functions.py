@@ -292,6 +292,20 @@ class LocationFunctions:
 
         return kernel
 
+    def flow_values_kernel(self) -> Callable[[float, FloatArray], list[float]] | None:
+        """The generated scalar code of :meth:`flow_kernel` returning its list of floats (no
+        array), or ``None`` where the kernel is not that code (an affine flow, externals)."""
+        if self.affine is not None:
+            return None
+        fn = self.flow_function
+        if fn.externals:
+            return None
+        point = fn.point
+        if fn.uses_all_variables:
+            return lambda t, y: point(t, y.tolist(), ())
+        index = fn.argument_index
+        return lambda t, y: point(t, y[index].tolist(), ())
+
     def flow_grid(self, ts: FloatArray, Y: FloatArray) -> FloatArray:
         affine = self.affine
         if affine is not None:

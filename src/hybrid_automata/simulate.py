@@ -71,6 +71,10 @@ _PROGRESS_EVERY = 512
 #: What a flow may raise that ends the run as a ``solver_failure``.
 _FLOW_ERRORS = (HybridAutomatonError, np.linalg.LinAlgError, ArithmeticError, ValueError, TypeError)
 
+#: Up to this many variables the flow's finiteness is tested on its list of values (a sum),
+#: beyond it on the array (a dot product): whichever is cheaper.
+_LIST_CHECK_MAX = 8
+
 
 
 class _Runner:
@@ -165,6 +169,27 @@ class _Runner:
         if checked is not None:
             return checked
         kernel = loc.flow_kernel
+        values = loc.flow_values_kernel
+        n = len(loc.owner.automaton.variables)
+        if values is not None and n <= _LIST_CHECK_MAX:
+
+            def listed(t: float, y: FloatArray) -> FloatArray:
+                if solver and t == self._memo_t:
+                    return self._rhs(loc, t, y)
+                self._n_rhs += 1
+                try:
+                    vals = values(t, y)
+                    dy = np.array(vals, dtype=float)
+                except RunStop:
+                    raise
+                except _FLOW_ERRORS as exc:
+                    raise self._flow_failure(loc, t, exc) from None
+                if len(vals) != n or not math.isfinite(sum(vals)):  # sum: cheap, may overflow
+                    self._check_flow(loc, t, y, dy)
+                return dy
+
+            self._checked[(loc.name, solver)] = listed
+            return listed
 
         def counted(t: float, y: FloatArray) -> FloatArray:
             if solver and t == self._memo_t:  # (rare: the remembered point's full test is _rhs's)

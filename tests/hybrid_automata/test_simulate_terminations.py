@@ -161,3 +161,22 @@ def test_every_cause_but_t_end_has_a_hint() -> None:
     from hybrid_automata.trajectory import CAUSE_HINTS
 
     assert set(CAUSE_HINTS) == set(CAUSES) - {"t_end"}
+
+
+@pytest.mark.parametrize("n", [1, 3, 8, 9, 20])  # the finiteness test on the list and on the array
+@pytest.mark.parametrize("which", ["first", "last"])
+def test_a_derivative_that_overflows_ends_the_run_with_a_typed_cause(n: int, which: str) -> None:
+    """``x*x`` overflows once x passes 1e154: the run ends with a typed cause naming that
+    variable's flow, however many variables the flow has; and derivatives whose sum
+    overflows, none of them alone, are no failure."""
+    names = [f"x{i}" for i in range(n)]
+    bad = names[0] if which == "first" else names[-1]
+    flows = {v: (f"{v}*{v}" if v == bad else "1e307") for v in names}
+    m = HybridAutomaton("overflow", tuple(names), (L("a", flows),), (), "a",
+                        {v: (1e200 if v == bad else 0.0) for v in names})
+    tr = simulate(m, t_end=1.0)
+    assert tr.termination.cause == "solver_failure" and tr.termination.t == 0.0
+    assert f"flow of {bad!r}" in tr.termination.message and "overflow" in tr.termination.message
+    big = HybridAutomaton("big", tuple(names), (L("a", {v: "1e307" for v in names}),), (), "a",
+                          {v: 0.0 for v in names})
+    assert simulate(big, t_end=1e-3).termination.cause == "t_end"  # the sum overflows, no value does
