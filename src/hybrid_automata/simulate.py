@@ -171,37 +171,30 @@ class _Runner:
         kernel = loc.flow_kernel
         values = loc.flow_values_kernel
         n = len(loc.owner.automaton.variables)
+        evaluate: Callable[[float, FloatArray], tuple[FloatArray, bool]]
         if values is not None and n <= _LIST_CHECK_MAX:
 
-            def listed(t: float, y: FloatArray) -> FloatArray:
-                if solver and t == self._memo_t:
-                    return self._rhs(loc, t, y)
-                self._n_rhs += 1
-                try:
-                    vals = values(t, y)
-                    dy = np.array(vals, dtype=float)
-                except RunStop:
-                    raise
-                except _FLOW_ERRORS as exc:
-                    raise self._flow_failure(loc, t, exc) from None
-                if len(vals) != n or not math.isfinite(sum(vals)):  # sum: cheap, may overflow
-                    self._check_flow(loc, t, y, dy)
-                return dy
+            def evaluate(t: float, y: FloatArray) -> tuple[FloatArray, bool]:
+                vals = values(t, y)  # the test on the list: a sum, cheap, may overflow
+                return np.array(vals, dtype=float), len(vals) == n and math.isfinite(sum(vals))
 
-            self._checked[(loc.name, solver)] = listed
-            return listed
+        else:
+
+            def evaluate(t: float, y: FloatArray) -> tuple[FloatArray, bool]:
+                dy = kernel(t, y)  # the test on the array: a dot product, cheap, may overflow
+                return dy, dy.shape == y.shape and math.isfinite(dy.dot(dy))
 
         def counted(t: float, y: FloatArray) -> FloatArray:
             if solver and t == self._memo_t:  # (rare: the remembered point's full test is _rhs's)
                 return self._rhs(loc, t, y)
             self._n_rhs += 1
             try:
-                dy = kernel(t, y)
+                dy, plausible = evaluate(t, y)
             except RunStop:
                 raise
             except _FLOW_ERRORS as exc:
                 raise self._flow_failure(loc, t, exc) from None
-            if dy.shape != y.shape or not math.isfinite(dy.dot(dy)):  # dot: cheap, may overflow
+            if not plausible:
                 self._check_flow(loc, t, y, dy)
             return dy
 
