@@ -80,16 +80,35 @@ def slot_polys(
     their values at ``X`` (``nan`` where not affine). ``None`` when no slot is affine or the
     step is empty. The arithmetic is generated code (:func:`_polys_function`), one function
     per shape of the slots' affine forms."""
+    polys_of = step_polys(slots, int(interp.Q.shape[1]))
+    found = None if polys_of is None else polys_of(interp, X)
+    return None if found is None else found[:3]
+
+
+def step_polys(
+    slots: SlotValues, K: int
+) -> Callable[[Any, float], tuple[list[SlotSpan | NearSlot], float, list[float], bool] | None] | None:
+    """:func:`slot_polys` for the steps of one segment (interpolants with ``K`` columns of
+    ``Q``), its generated function looked up once: ``polys(interp, X)`` gives
+    ``slot_polys``' triple and whether some slot is a :class:`NearSlot`. ``None`` when no
+    slot is affine."""
     shape = slots.affine_slot_shape()
-    h = float(interp.h)
-    if shape is None or not h > 0 or not X > 0:
+    if shape is None:
         return None
     structure, values, kinds = shape
-    Q = interp.Q.tolist()
-    found: tuple[list[SlotSpan | NearSlot], float, list[float]] = _polys_function(structure, len(Q[0]))(
-        h, float(interp.t_old), X, Q, interp.y_old.tolist(), slots.event_tol * (1.0 + 1e-9), values, kinds
-    )
-    return found
+    fn = _polys_function(structure, K)
+    tol = slots.event_tol * (1.0 + 1e-9)
+
+    def polys(interp: Any, X: float) -> tuple[list[SlotSpan | NearSlot], float, list[float], bool] | None:
+        h = float(interp.h)
+        if not h > 0 or not X > 0:
+            return None
+        found: tuple[list[SlotSpan | NearSlot], float, list[float], bool] = fn(
+            h, float(interp.t_old), X, interp.Q.tolist(), interp.y_old.tolist(), tol, values, kinds
+        )
+        return found
+
+    return polys
 
 
 def _near(s0: float, a: list[float], X: float, beta: float, slack: float, kind: str) -> NearSlot:
@@ -162,13 +181,16 @@ def _polys_function(structure: tuple[Any, ...], K: int) -> Callable[..., Any]:
             "        low = min(abs(a[0]), abs(lin)) if (a[0] > 0) == (lin > 0) else 0.0",
             f"        if low - ({rest}) > h * beta + {2 * K} * slack / X:",
             "            out.append(Span(min(s0, s1) - slack, max(s0, s1) + slack, 1 if a[0] > 0 else -1))",
-            f"        else: out.append(near(s0, a, X, beta, slack, kinds[{i}]))",
+            "        else:",
+            f"            out.append(near(s0, a, X, beta, slack, kinds[{i}]))",
+            "            some_near = True",
         ]
     head = [
         "def polys(h, t_old, X, Q, y_old, tol, values, kinds):",
         f"    {', '.join(names)}{',' if len(names) == 1 else ''} = values",
         "    t_big = max(abs(t_old), abs(t_old + h))",
         "    margin = 0.0",
+        "    some_near = False",
         "    out = []",
         "    ends = []",
     ]
@@ -176,7 +198,7 @@ def _polys_function(structure: tuple[Any, ...], K: int) -> Callable[..., Any]:
     for v in used:
         qs = " + ".join(f"abs(q{v}[{k}])" for k in range(K))
         head += [f"    q{v} = Q[{v}]", f"    tr{v} = h * ({qs})", f"    ay{v} = abs(y_old[{v}]) + tr{v}"]
-    source = "\n".join([*head, *body, "    return out, margin, ends"])
+    source = "\n".join([*head, *body, "    return out, margin, ends, some_near"])
     namespace: dict[str, Any] = {
         "isfinite": math.isfinite, "nan": math.nan, "UNKNOWN": UNKNOWN, "Span": SlotSpan, "near": _near,
     }

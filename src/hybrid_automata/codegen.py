@@ -262,6 +262,16 @@ class VectorFunction:
 
         return selected
 
+    def raw_code(self) -> tuple[Callable[..., list[float]], np.ndarray | None] | None:
+        """The generated code itself, ``code(t, args, ())``, and the positions of its
+        arguments in the state vector (``None``: the whole vector, in order): the same values
+        as :meth:`point`, undiagnosed (an arithmetic failure raises as it is; callers repeat
+        the point with :meth:`point` to report it), for callers that inline the selection.
+        ``None`` when the outputs read externals."""
+        if self.externals:
+            return None
+        return self._point, None if self.uses_all_variables else self._index
+
     def point(self, t: float, y: Sequence[float], ext: Sequence[float]) -> list[float]:
         """Values of the outputs at one point: ``y`` the values of :attr:`arguments` (Python
         floats, see :meth:`select`), ``ext`` those of :attr:`externals`.

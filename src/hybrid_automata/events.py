@@ -58,6 +58,7 @@ class Robustness:
     surfaces: list[int] = field(default_factory=list)
     _compiled: Callable[[Sequence[float]], float] | None = field(default=None, repr=False, compare=False)
     _compiled_grid: Callable[[np.ndarray], np.ndarray] | None = field(default=None, repr=False, compare=False)
+    _source: str | None = field(default=None, repr=False, compare=False)
 
     def scalar(self, v: Sequence[float]) -> float:
         """``rho`` at one point from its slot values (the tree compiled to one expression)."""
@@ -70,6 +71,15 @@ class Robustness:
         if fn is None:
             fn = self._compiled = _compile(self.node, grid=False)
         return fn
+
+    @property
+    def source(self) -> str:
+        """:meth:`scalar` as Python source over the slot values ``v`` (slot indices and float
+        literals; Python's ``min``/``max``/``abs``, ``inf``, ``nan``)."""
+        text = self._source
+        if text is None:
+            text = self._source = _source(self.node)
+        return text
 
     def grid(self, v: np.ndarray) -> np.ndarray:
         """``rho`` over a grid: ``v`` has shape (n_slots, n_points)."""
@@ -251,6 +261,15 @@ class SegmentEvent:
         if t < self.gate and self.direction:
             return -self.direction
         return self.scalar(t, y) + self.offset
+
+    def point_function(self) -> Callable[[float, np.ndarray], float]:
+        """The event as one bare function of ``(t, y)``, for a segment's integration (the
+        solver evaluates it at every step and root-finding iteration): :attr:`scalar` itself
+        where there is no offset and no gate, else the event. Taken when the segment starts:
+        it does not follow later changes of :attr:`offset` or :attr:`gate`."""
+        if self.offset or self.gate > -math.inf:
+            return self
+        return self.scalar
 
     def on_grid(self, ts: np.ndarray, ys: np.ndarray, upto: int | None = None) -> np.ndarray:
         """``g`` at the grid points (``ys`` of shape (n_vars, n_points)), the first ``upto``

@@ -293,19 +293,17 @@ class LocationFunctions:
 
         return kernel
 
-    def flow_values_kernel(self) -> Callable[[float, FloatArray], list[float]] | None:
-        """The generated scalar code of :meth:`flow_kernel` returning its list of floats (no
-        array), or ``None`` where the kernel is not that code (an affine flow, externals)."""
+    def flow_code(self) -> tuple[Callable[..., list[float]], np.ndarray | None, VectorFunction] | None:
+        """The flow's generated scalar code, unwrapped
+        (:meth:`~hybrid_automata.codegen.VectorFunction.raw_code`: the code and its arguments'
+        positions), with its function, whose
+        :meth:`~hybrid_automata.codegen.VectorFunction.point` diagnoses a failing point;
+        ``None`` where the flow is not that code (an affine flow, externals)."""
         if self.affine is not None:
             return None
         fn = self.flow_function
-        if fn.externals:
-            return None
-        point = fn.point
-        if fn.uses_all_variables:
-            return lambda t, y: point(t, y.tolist(), ())
-        index = fn.argument_index
-        return lambda t, y: point(t, y[index].tolist(), ())
+        raw = fn.raw_code()
+        return None if raw is None else (raw[0], raw[1], fn)
 
     def flow_grid(self, ts: FloatArray, Y: FloatArray) -> FloatArray:
         affine = self.affine

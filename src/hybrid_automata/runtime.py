@@ -192,12 +192,13 @@ class CompiledLocation:
         return self.functions.flow_kernel()
 
     @functools.cached_property
-    def flow_values_kernel(self) -> Callable[[float, FloatArray], list[float]] | None:
-        """:meth:`flow_kernel`'s values as a list of floats, where the kernel is generated
-        scalar code (``None`` for a plug-in's callable, an affine flow or externals)."""
+    def flow_code(self) -> tuple[Callable[..., list[float]], np.ndarray | None, VectorFunction] | None:
+        """The compiled flow's scalar code unwrapped
+        (:meth:`~hybrid_automata.location_functions.LocationFunctions.flow_code`); ``None``
+        for a plug-in's callable, an affine flow or externals."""
         if self._flow_fn is not None:
             return None
-        return self.functions.flow_values_kernel()
+        return self.functions.flow_code()
 
     def flow_grid(self, ts: FloatArray, Y: FloatArray) -> FloatArray:
         """``dy/dt`` at every column: ``ts`` of shape ``(n,)``, ``Y`` of ``(n_vars, n)``;

@@ -41,12 +41,7 @@ def _robustness(phase: DiscretePhase, cond: Condition, slots: SlotValues, view: 
 
 
 def _scalar(rob: Robustness, slots: SlotValues) -> Scalar:
-    rho, at = rob.compiled, slots.point_function()
-
-    def g(t: float, y: FloatArray) -> float:
-        return rho(at(t, y))
-
-    return g
+    return slots.value_function(rob.source)
 
 
 def _grid(rob: Robustness, slots: SlotValues) -> Grid:
@@ -78,16 +73,17 @@ def _guarded(rob: Robustness, slots: SlotValues, term: Scalar) -> Scalar:
     """``min(rho_guard, term)``; while the guard is false the minimum has the guard's sign,
     so the (possibly costly) target term is evaluated only where the guard holds."""
 
-    constant, rho, at = rob.constant, rob.compiled, slots.point_function()
+    constant = rob.constant
     if constant is not None:
 
         def constant_guard(t: float, y: FloatArray) -> float:
             return constant if constant < 0 else min(constant, term(t, y))
 
         return constant_guard
+    rho = slots.value_function(rob.source)
 
     def guard(t: float, y: FloatArray) -> float:
-        value = rho(at(t, y))
+        value = rho(t, y)
         return value if value < 0 else min(value, term(t, y))
 
     return guard

@@ -43,6 +43,7 @@ from typing import Any
 import numpy as np
 
 from .boundary import BoundaryError
+from .codegen import VectorFunction
 from .crossing_scan import first_hidden_crossing
 from .discrete import DiscretePhase, RunStop
 from .errors import HybridAutomatonError
@@ -168,37 +169,76 @@ class _Runner:
         checked = self._checked.get((loc.name, solver))
         if checked is not None:
             return checked
-        kernel = loc.flow_kernel
-        values = loc.flow_values_kernel
         n = len(loc.owner.automaton.variables)
-        evaluate: Callable[[float, FloatArray], tuple[FloatArray, bool]]
-        if values is not None and n <= _LIST_CHECK_MAX:
-
-            def evaluate(t: float, y: FloatArray) -> tuple[FloatArray, bool]:
-                vals = values(t, y)  # the test on the list: a sum, cheap, may overflow
-                return np.array(vals, dtype=float), len(vals) == n and math.isfinite(sum(vals))
-
+        code = loc.flow_code
+        if code is not None and n <= _LIST_CHECK_MAX:
+            counted = self._code_flow(loc, solver, n, *code)
         else:
+            counted = self._kernel_flow(loc, solver)
+        self._checked[(loc.name, solver)] = counted
+        return counted
 
-            def evaluate(t: float, y: FloatArray) -> tuple[FloatArray, bool]:
-                dy = kernel(t, y)  # the test on the array: a dot product, cheap, may overflow
-                return dy, dy.shape == y.shape and math.isfinite(dy.dot(dy))
+    def _code_flow(
+        self,
+        loc: CompiledLocation,
+        solver: bool,
+        n: int,
+        code: Callable[..., list[float]],
+        index: np.ndarray | None,
+        fn: VectorFunction,
+    ) -> Callable[[float, FloatArray], FloatArray]:
+        """The counted flow of :meth:`_checked_flow` for generated scalar code, the code
+        called in place (one Python call per evaluation: the solver makes hundreds per run).
+        The test on its list of values is a sum: cheap, and it may overflow, so the full test
+        runs on a sum that is not finite. A failing point is repeated through the function's
+        diagnosing :meth:`~hybrid_automata.codegen.VectorFunction.point`, which names the
+        expression."""
+        array, isfinite = np.array, math.isfinite
+
+        def diagnosed(t: float, y: FloatArray, exc: Exception) -> RunStop:
+            try:
+                fn.point(t, fn.select(y), ())
+            except _FLOW_ERRORS as again:
+                exc = again
+            return self._flow_failure(loc, t, exc)
 
         def counted(t: float, y: FloatArray) -> FloatArray:
             if solver and t == self._memo_t:  # (rare: the remembered point's full test is _rhs's)
                 return self._rhs(loc, t, y)
             self._n_rhs += 1
             try:
-                dy, plausible = evaluate(t, y)
+                vals = code(t, (y if index is None else y[index]).tolist(), ())
+                dy: FloatArray = array(vals, dtype=float)
+            except RunStop:
+                raise
+            except _FLOW_ERRORS as exc:
+                raise diagnosed(t, y, exc) from None
+            if len(vals) != n or not isfinite(sum(vals)):
+                self._check_flow(loc, t, y, dy)
+            return dy
+
+        return counted
+
+    def _kernel_flow(self, loc: CompiledLocation, solver: bool) -> Callable[[float, FloatArray], FloatArray]:
+        """The counted flow of :meth:`_checked_flow` through the location's flow kernel (a
+        plug-in's callable, an affine flow, externals, or more than :data:`_LIST_CHECK_MAX`
+        variables); the test on the array is a dot product: cheap, and it may overflow."""
+        kernel = loc.flow_kernel
+
+        def counted(t: float, y: FloatArray) -> FloatArray:
+            if solver and t == self._memo_t:  # (rare: the remembered point's full test is _rhs's)
+                return self._rhs(loc, t, y)
+            self._n_rhs += 1
+            try:
+                dy = kernel(t, y)
             except RunStop:
                 raise
             except _FLOW_ERRORS as exc:
                 raise self._flow_failure(loc, t, exc) from None
-            if not plausible:
+            if dy.shape != y.shape or not math.isfinite(dy.dot(dy)):
                 self._check_flow(loc, t, y, dy)
             return dy
 
-        self._checked[(loc.name, solver)] = counted
         return counted
 
     @staticmethod

@@ -88,6 +88,7 @@ class SlotValues:
         self._step_rows: list[list[float]] = []  # C Q of that step, per slot column
         self._step_e: list[float] = []
         self._point_fn: Callable[[float, np.ndarray], list[float]] | None = None
+        self._value_fns: dict[str, Callable[[float, np.ndarray], float]] = {}
 
     def _tangent(self, t: float) -> np.ndarray | None:
         if not self.following:
@@ -224,24 +225,51 @@ class SlotValues:
             self._point_fn = self._build_point_function()
         return self._point_fn
 
-    def _build_point_function(self) -> Callable[[float, np.ndarray], list[float]]:
+    def value_function(self, expression: str) -> Callable[[float, np.ndarray], float]:
+        """``expression`` (Python source over the slot values ``v``, such as a robustness
+        tree's :attr:`~hybrid_automata.events.Robustness.source`) of :meth:`point_function`'s
+        values, as one bare function of ``(t, y)``: the expression written into the same
+        generated code (one Python call per evaluation; kept per expression)."""
+        fn = self._value_fns.get(expression)
+        if fn is None:
+            if self._loc.functions.atoms_kernel is None:
+                at = self.at
+                rho = eval(f"lambda v: {expression}", dict(_VALUE_NAMESPACE))
+
+                def fn(t: float, y: np.ndarray) -> float:
+                    return float(rho(at(t, y)))
+
+            else:
+                fn = self._build_point_function(expression)
+            self._value_fns[expression] = fn
+        return fn
+
+    def _build_point_function(self, expression: str | None = None) -> Callable[..., Any]:
+        """The generated code of :meth:`point_function`, returning the slot values, or with
+        ``expression`` that expression of them (:meth:`value_function`)."""
         kernel = self._loc.functions.atoms_kernel
         if kernel is None:
             return self.at
+
+        def give(value: str, indent: str) -> list[str]:
+            if expression is None:
+                return [f"{indent}return {value}"]
+            return [f"{indent}v = {value}", f"{indent}return {expression}"]
+
         near_test = " or ".join(f"abs(raw[{int(i)}]) <= near[{int(i)}]" for i in self._resting_rows)
         source = "\n".join(
             [
                 "def at(t, y):",
                 "    key = y.tobytes()",
                 "    if t == sv._last_t and key == sv._last_y:",
-                "        return sv._last",
+                *give("sv._last", "        "),
                 "    try:",
                 "        vals = kernel(t, y)",
                 "    except errors:",
-                "        return slow(t, y)",
+                *give("slow(t, y)", "        "),
                 "    total = sum(vals)",
                 "    if total != total:",  # a nan (or inf - inf): at() finds out which
-                "        return slow(t, y)",
+                *give("slow(t, y)", "        "),
                 "    raw = vals" if self._same_order else "    raw = [vals[c] for c in columns]",
                 f"    if {near_test or 'False'}:",
                 "        psi = rest(t, y, raw)",
@@ -250,10 +278,11 @@ class SlotValues:
                 "    else:",
                 "        psi = raw",
                 "    sv._last_t, sv._last_y, sv._last, sv._last_raw = t, key, psi, raw",
-                "    return psi",
+                *give("psi", "    "),
             ]
         )
         namespace: dict[str, Any] = {
+            **_VALUE_NAMESPACE,
             "sv": self, "kernel": kernel, "slow": self.at, "rest": self._rest, "remember": self._remember,
             "near": self._near, "columns": self._columns, "errors": (ArithmeticError, ValueError, TypeError),
         }
@@ -263,7 +292,7 @@ class SlotValues:
                 _POINT_CODE.clear()
             code = _POINT_CODE[source] = compile(source, "<slot values>", "exec")
         exec(code, namespace)
-        fn: Callable[[float, np.ndarray], list[float]] = namespace["at"]
+        fn: Callable[..., Any] = namespace["at"]
         return fn
 
     def off_solution(self, t: float, y: np.ndarray) -> list[float]:
@@ -431,6 +460,9 @@ _RECENT = 8
 
 #: An atom's band is recomputed when ``|s|`` is within this many of its last band.
 _NEAR = 100.0
+
+#: Names a robustness expression's source may use besides Python's ``min``/``max``/``abs``.
+_VALUE_NAMESPACE: dict[str, float] = {"inf": math.inf, "nan": math.nan}
 
 #: Compiled point functions by their source (it holds slot indices only: runs and models
 #: with the same slots share it).

@@ -16,10 +16,10 @@ thermostat's segments; this one is a few dozen float operations per atom and ste
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, cast
 
-from .affine_steps import UNKNOWN, NearSlot, SlotSpan, pieces, slot_polys, split
+from .affine_steps import UNKNOWN, NearSlot, SlotSpan, pieces, split, step_polys
 from .events import Robustness, SegmentEvent, SlotValues
 
 __all__ = ["DEPTH", "short_segment_steps", "tree_span"]
@@ -128,33 +128,69 @@ def short_segment_steps(events: Sequence[SegmentEvent], sol: Any) -> bool:
             slots = ev.slots
         elif ev.slots is not slots:
             return False
-    if slots is None or slots.affine_slot_shape() is None:
+    if slots is None:
         return False
+    polys_of = step_polys(slots, int(interps[0].Q.shape[1]))
+    if polys_of is None:
+        return False
+    whole = _whole_step_rule(events)
     ts = sol.t.tolist()
     t_stop = ts[-1]
     last = interps[-1]
     t_end = t_stop - _STOP_RESOLUTION * max(1.0, abs(t_stop))
-    if t_end > last.t_old and not _step_decided(events, slots, last, t_end, last=True):
+    if t_end > last.t_old and not _step_decided(events, polys_of, whole, last, t_end, last=True):
         return False  # (else the whole step is within the resolution of the stop)
-    return all(_step_decided(events, slots, interps[j], ts[j + 1]) for j in range(n_steps - 1))
+    return all(_step_decided(events, polys_of, whole, interps[j], ts[j + 1]) for j in range(n_steps - 1))
+
+
+#: ``rule(spans, end, margin, last)``: :func:`_decided` for all of a segment's events.
+WholeStepRule = Callable[[list[SlotSpan], list[float], float, bool], bool]
+
+
+def _whole_step_rule(events: Sequence[SegmentEvent]) -> WholeStepRule:
+    """:func:`_decided` for every event of a segment on a step taken whole, with the events'
+    trees read once per segment. A one-piece :func:`_changes_at_most_once` is a span that
+    keeps its sign or has a direction."""
+    checks = []
+    for ev in events:
+        assert ev.decided_by is not None
+        node = ev.decided_by.node
+        checks.append((int(node[1]) if node[0] == "slot" else -1, node, ev.negative_only, ev.decided_by))
+
+    def rule(spans: list[SlotSpan], end: list[float], margin: float, last: bool) -> bool:
+        for slot, node, negative_only, guard in checks:
+            span = spans[slot] if slot >= 0 else tree_span(node, spans)
+            if negative_only:
+                if not _guard_negative((span,), guard, end, margin):
+                    return False
+            elif not (span.lo > 0 or span.hi < 0 or (not last and span.direction != 0)):
+                return False
+        return True
+
+    return rule
 
 
 def _step_decided(
-    events: Sequence[SegmentEvent], slots: SlotValues, interp: Any, t_end: float, last: bool = False
+    events: Sequence[SegmentEvent],
+    polys_of: Callable[[Any, float], Any],
+    whole: WholeStepRule,
+    interp: Any,
+    t_end: float,
+    last: bool = False,
 ) -> bool:
-    """Whether no event can hide a crossing on ``[t_old, t_end]`` of the step ``interp``.
-    On the segment's ``last`` step, an event must keep its sign there: the solver compared
-    its values at the ends of the whole step, past the stop, so a single change before the
-    stop may be one of two it did not see."""
+    """Whether no event can hide a crossing on ``[t_old, t_end]`` of the step ``interp``
+    (``polys_of``: the segment's :func:`~hybrid_automata.affine_steps.step_polys`, ``whole``
+    its :func:`_whole_step_rule`). On the segment's ``last`` step, an event must keep its
+    sign there: the solver compared its values at the ends of the whole step, past the
+    stop, so a single change before the stop may be one of two it did not see."""
     h, t_old = float(interp.h), float(interp.t_old)
     X = 1.0 if t_end >= interp.t_max else min(1.0, (t_end - t_old) / h * (1 + 1e-12))
-    found = slot_polys(slots, interp, X)
+    found = polys_of(interp, X)
     if found is None:
         return False
-    polys, margin, end = found
-    if not any(type(p) is NearSlot for p in polys):  # (the usual step: no halving can help)
-        flat = cast(list[SlotSpan], polys)
-        return all(_decided(ev, flat, end, margin, last) for ev in events)
+    polys, margin, end, some_near = found
+    if not some_near:  # (the usual step: no halving can help)
+        return whole(cast(list[SlotSpan], polys), end, margin, last)
     levels = [pieces(polys, h)]
     for ev in events:
         assert ev.decided_by is not None
@@ -184,14 +220,3 @@ def _spans_decide(
     if last:
         return all(p.lo > 0 for p in spans) or all(p.hi < 0 for p in spans)
     return _changes_at_most_once(spans)
-
-
-def _decided(
-    ev: SegmentEvent, polys: list[SlotSpan], end: Sequence[float], margin: float, last: bool
-) -> bool:
-    """:func:`_spans_decide` on a step taken whole, all of whose slots have spans."""
-    assert ev.decided_by is not None
-    node = ev.decided_by.node
-    span = polys[node[1]] if node[0] == "slot" else tree_span(node, polys)
-    return _spans_decide(ev, (span,), end, margin, last)
-

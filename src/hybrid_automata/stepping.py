@@ -164,7 +164,9 @@ def integrate_flow(
     """Integrate ``fun`` from ``(t0, y0)`` until ``t_bound`` or the first terminal event.
 
     ``events`` are callables ``g(t, y)`` with a ``direction`` attribute (as for
-    ``solve_ivp``; all are terminal). Exceptions raised by ``fun`` or the events propagate.
+    ``solve_ivp``; all are terminal); one with a ``point_function()`` (a
+    :class:`~hybrid_automata.events.SegmentEvent`) is called through the function it returns.
+    Exceptions raised by ``fun`` or the events propagate.
     With ``float_fun`` (``fun`` returns a float array of ``y``'s shape), the explicit RK
     solvers' steps call ``fun`` itself, without SciPy's conversion and counting wrappers, and
     with a ``pool`` their solvers are restarted rather than constructed
@@ -182,6 +184,7 @@ def integrate_flow(
     else:
         solver = SOLVERS[method](fun, t0, y0, t_bound, **kwargs)
     directions = [float(getattr(ev, "direction", 0.0)) for ev in events]
+    events = [ev.point_function() if hasattr(ev, "point_function") else ev for ev in events]
     g = [float(ev(t0, y0)) for ev in events]
     ts: list[float] = [t0]
     ys: list[FloatArray] = [np.asarray(y0, dtype=float)]
