@@ -409,6 +409,12 @@ def _reset_kernel(
     if values_at is None:
         return None
     targets = list(indices)
+    if not targets:  # no assignment: every variable keeps its value
+
+        def keep(t: float, y: FloatArray) -> FloatArray:
+            return np.array(y, dtype=float)
+
+        return keep
 
     def reset(t: float, y: FloatArray) -> FloatArray:
         new = np.array(y, dtype=float)
