@@ -191,3 +191,20 @@ def test_a_derivative_that_overflows_ends_the_run_with_a_typed_cause(n: int, whi
     big = HybridAutomaton("big", tuple(names), (L("a", {v: "1e307" for v in names}),), (), "a",
                           {v: 0.0 for v in names})
     assert simulate(big, t_end=1e-3).termination.cause == "t_end"  # the sum overflows, no value does
+
+
+@pytest.mark.parametrize("n", [1, 8, 9])  # the generated code called in place (<= 8), the kernel
+def test_a_flow_that_fails_during_integration_names_its_variable_and_expression(n: int) -> None:
+    """The solver's flow calls the generated code undiagnosed; a failing point is repeated
+    through the diagnosing evaluation, so the message names the variable and expression."""
+    from hybrid_automata.model import location_from_text
+
+    names = [f"x{i}" for i in range(n)]
+    flows = dict.fromkeys(names, "1")
+    flows[names[-1]] = "log(2 - t)"
+    loc = location_from_text("a", flows)
+    m = HybridAutomaton("fails", tuple(names), (loc,), (), "a", dict.fromkeys(names, 0.0))
+    tr = simulate(m, t_end=5.0)
+    assert tr.termination.cause == "solver_failure"
+    assert 2.0 <= tr.termination.t < 2.1
+    assert f"flow of '{names[-1]}'" in tr.termination.message and "'log(2 - t)'" in tr.termination.message

@@ -147,3 +147,31 @@ def test_the_point_function_reports_an_undefined_atom_as_at_does() -> None:
     with pytest.raises(BoundaryError) as by_point:
         fast.point_function()(0.5, state)  # type: ignore[attr-defined]
     assert str(by_point.value) == str(by_at.value) and "1/(x - 2)" in str(by_at.value)
+
+
+@pytest.mark.parametrize("following", [False, True])
+def test_a_value_function_is_its_tree_of_at(following: bool) -> None:
+    """A robustness tree written into the slot values' code gives the tree of ``at``'s
+    values, bit for bit, at the points of :func:`test_the_point_function_is_at` (memo hits
+    included), and reports an undefined atom as ``at`` does."""
+    from hybrid_automata.boundary import BoundaryError
+    from hybrid_automata.events import Robustness
+
+    fast, _ = _slots_of_a_division()
+    slow, _ = _slots_of_a_division()
+    trees = [
+        Robustness(("slot", 0)),
+        Robustness(("min", [("slot", 0), ("slot", 1)])),
+        Robustness(("max", [("slot", 2), ("min", [("slot", 0), ("const", -1.5)])])),
+        Robustness(("band", 1, 0.25)),
+    ]
+    functions = [fast.value_function(tree.source) for tree in trees]  # type: ignore[attr-defined]
+    for sv in (fast, slow):
+        sv.following, sv.trajectory = following, _moving_solution() if following else None  # type: ignore[attr-defined]
+    points = [(0.1, [1.0, 1.0]), (0.2, [1e-12, 1.0]), (0.3, [0.0, 0.0]), (0.3, [0.0, 0.0]), (0.4, [5.0, 3.0])]
+    for t, y in points:
+        state = np.array(y)
+        expected = [tree.compiled(slow.at(t, state)) for tree in trees]  # type: ignore[attr-defined]
+        assert [fn(t, state) for fn in functions] == expected
+    with pytest.raises(BoundaryError, match=r"1/\(x - 2\)"):
+        functions[1](0.5, np.array([2.0, 1.0]))
