@@ -293,17 +293,14 @@ class LocationFunctions:
 
         return kernel
 
-    def flow_code(self) -> tuple[Callable[..., list[float]], np.ndarray | None, VectorFunction] | None:
-        """The flow's generated scalar code, unwrapped
-        (:meth:`~hybrid_automata.codegen.VectorFunction.raw_code`: the code and its arguments'
-        positions), with its function, whose
-        :meth:`~hybrid_automata.codegen.VectorFunction.point` diagnoses a failing point;
-        ``None`` where the flow is not that code (an affine flow, externals)."""
+    def flow_code(self) -> VectorFunction | None:
+        """The flow's generated scalar function where the flow is that code without externals
+        (its :meth:`~hybrid_automata.codegen.VectorFunction.raw_code` is then not ``None``);
+        ``None`` for an affine flow or externals."""
         if self.affine is not None:
             return None
         fn = self.flow_function
-        raw = fn.raw_code()
-        return None if raw is None else (raw[0], raw[1], fn)
+        return None if fn.externals else fn
 
     def flow_grid(self, ts: FloatArray, Y: FloatArray) -> FloatArray:
         affine = self.affine

@@ -192,8 +192,8 @@ class CompiledLocation:
         return self.functions.flow_kernel()
 
     @functools.cached_property
-    def flow_code(self) -> tuple[Callable[..., list[float]], np.ndarray | None, VectorFunction] | None:
-        """The compiled flow's scalar code unwrapped
+    def flow_code(self) -> VectorFunction | None:
+        """The compiled flow's generated scalar function
         (:meth:`~hybrid_automata.location_functions.LocationFunctions.flow_code`); ``None``
         for a plug-in's callable, an affine flow or externals."""
         if self._flow_fn is not None:

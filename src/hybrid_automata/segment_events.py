@@ -41,7 +41,7 @@ def _robustness(phase: DiscretePhase, cond: Condition, slots: SlotValues, view: 
 
 
 def _scalar(rob: Robustness, slots: SlotValues) -> Scalar:
-    return slots.value_function(rob.source)
+    return slots.value_function(rob.source, rob.compiled)
 
 
 def _grid(rob: Robustness, slots: SlotValues) -> Grid:
@@ -80,7 +80,7 @@ def _guarded(rob: Robustness, slots: SlotValues, term: Scalar) -> Scalar:
             return constant if constant < 0 else min(constant, term(t, y))
 
         return constant_guard
-    rho = slots.value_function(rob.source)
+    rho = slots.value_function(rob.source, rob.compiled)
 
     def guard(t: float, y: FloatArray) -> float:
         value = rho(t, y)

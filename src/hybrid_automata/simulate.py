@@ -170,9 +170,9 @@ class _Runner:
         if checked is not None:
             return checked
         n = len(loc.owner.automaton.variables)
-        code = loc.flow_code
-        if code is not None and n <= _LIST_CHECK_MAX:
-            counted = self._code_flow(loc, solver, n, *code)
+        fn = loc.flow_code
+        if fn is not None and n <= _LIST_CHECK_MAX:
+            counted = self._code_flow(loc, solver, n, fn)
         else:
             counted = self._kernel_flow(loc, solver)
         self._checked[(loc.name, solver)] = counted
@@ -183,8 +183,6 @@ class _Runner:
         loc: CompiledLocation,
         solver: bool,
         n: int,
-        code: Callable[..., list[float]],
-        index: np.ndarray | None,
         fn: VectorFunction,
     ) -> Callable[[float, FloatArray], FloatArray]:
         """The counted flow of :meth:`_checked_flow` for generated scalar code, the code
@@ -193,6 +191,9 @@ class _Runner:
         runs on a sum that is not finite. A failing point is repeated through the function's
         diagnosing :meth:`~hybrid_automata.codegen.VectorFunction.point`, which names the
         expression."""
+        raw = fn.raw_code()
+        assert raw is not None  # (flow_code gives functions without externals)
+        code, index = raw
         array, isfinite = np.array, math.isfinite
 
         def diagnosed(t: float, y: FloatArray, exc: Exception) -> RunStop:

@@ -225,19 +225,21 @@ class SlotValues:
             self._point_fn = self._build_point_function()
         return self._point_fn
 
-    def value_function(self, expression: str) -> Callable[[float, np.ndarray], float]:
+    def value_function(
+        self, expression: str, compiled: Callable[[list[float]], float]
+    ) -> Callable[[float, np.ndarray], float]:
         """``expression`` (Python source over the slot values ``v``, such as a robustness
         tree's :attr:`~hybrid_automata.events.Robustness.source`) of :meth:`point_function`'s
         values, as one bare function of ``(t, y)``: the expression written into the same
-        generated code (one Python call per evaluation; kept per expression)."""
+        generated code (one Python call per evaluation; kept per expression). ``compiled``,
+        the expression as a function of the values, serves where there is no generated code."""
         fn = self._value_fns.get(expression)
         if fn is None:
             if self._loc.functions.atoms_kernel is None:
                 at = self.at
-                rho = eval(f"lambda v: {expression}", dict(_VALUE_NAMESPACE))
 
                 def fn(t: float, y: np.ndarray) -> float:
-                    return float(rho(at(t, y)))
+                    return compiled(at(t, y))
 
             else:
                 fn = self._build_point_function(expression)

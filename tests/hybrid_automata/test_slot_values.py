@@ -165,7 +165,7 @@ def test_a_value_function_is_its_tree_of_at(following: bool) -> None:
         Robustness(("max", [("slot", 2), ("min", [("slot", 0), ("const", -1.5)])])),
         Robustness(("band", 1, 0.25)),
     ]
-    functions = [fast.value_function(tree.source) for tree in trees]  # type: ignore[attr-defined]
+    functions = [fast.value_function(tree.source, tree.compiled) for tree in trees]  # type: ignore[attr-defined]
     for sv in (fast, slow):
         sv.following, sv.trajectory = following, _moving_solution() if following else None  # type: ignore[attr-defined]
     points = [(0.1, [1.0, 1.0]), (0.2, [1e-12, 1.0]), (0.3, [0.0, 0.0]), (0.3, [0.0, 0.0]), (0.4, [5.0, 3.0])]
