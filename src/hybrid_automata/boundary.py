@@ -155,6 +155,17 @@ class PointView:
         self._exact_row: list[float] | None = None
         self._row: list[float] | None = None
 
+    def share_point(self, other: PointView) -> None:
+        """Use what ``other`` (a view of the same location at the same ``(t, y)`` along the
+        same flow, with other spent surfaces) has computed and will compute: values, bands
+        and slopes do not depend on the spent surfaces, only the truths do."""
+        self.scope = other.scope
+        self._s, self._band, self._slope = other._s, other._band, other._slope
+        if self._dy is None:
+            self._dy = other._dy
+        self._scale_row, self._ahead_row = other._scale_row, other._ahead_row
+        self._exact_row, self._row = other._exact_row, other._row
+
     # -- raw quantities -------------------------------------------------------------------
     def _slot(self, atom: Atom) -> int | None:
         fns = self._fns

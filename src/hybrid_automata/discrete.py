@@ -76,7 +76,8 @@ class DiscretePhase:
     def view(
         self, loc: CompiledLocation, t: float, y: FloatArray, spent: set[str] | None = None
     ) -> PointView:
-        """The point view of ``loc`` at ``(t, y)`` (the last one per location is reused)."""
+        """The point view of ``loc`` at ``(t, y)`` (the last one per location is reused; one at
+        the same point with other spent surfaces shares its values, bands and slopes)."""
         frozen = frozenset(spent) if spent else frozenset()
         key = (t, y.tobytes(), frozen)
         cached = self._views.get(loc.name)
@@ -85,6 +86,8 @@ class DiscretePhase:
         view = PointView(
             loc, t, y, event_tol=self.opt.event_tol, scales=self.scales, rhs=self.rhs, spent=frozen
         )
+        if cached is not None and cached[0][0] == t and cached[0][1] == key[1]:
+            view.share_point(cached[1])
         self._views[loc.name] = (key, view)
         return view
 

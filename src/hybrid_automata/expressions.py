@@ -222,6 +222,9 @@ def check_with_constants(expr: Expression, constants: Mapping[str, float], where
     used = {k: v for k, v in constants.items() if k in expr.names}
     if not used:
         return
+    key = (expr.sym, tuple(sorted((k, float(v).hex()) for k, v in used.items())))
+    if key in _CHECKED:
+        return
     shown = ", ".join(f"{k} = {v:.6g}" for k, v in sorted(used.items()))
     try:
         sym = expr.substitute(used)
@@ -230,6 +233,15 @@ def check_with_constants(expr: Expression, constants: Mapping[str, float], where
     except OutOfRangeError as exc:
         raise OutOfRangeError(f"{where + ': ' if where else ''}{exc} with {shown}") from None
     _check_value(sym, expr.text, where, f" with {shown}")
+    if len(_CHECKED) >= 8192:
+        _CHECKED.clear()
+    _CHECKED.add(key)
+
+
+#: The ``(tree, constants)`` pairs :func:`check_with_constants` passed: the check depends on
+#: nothing else (``where`` only words its errors), and a campaign loads its spec again for
+#: every example, most constants unchanged. Failures are not remembered.
+_CHECKED: set[tuple[Any, tuple[tuple[str, str], ...]]] = set()
 
 
 def _too_complex(text: str, where: str) -> ExpressionError:

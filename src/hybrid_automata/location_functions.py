@@ -16,7 +16,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 import sympy
@@ -109,6 +109,9 @@ class LocationFunctions:
         self._scales_fn: VectorFunction | None = None
         self._scales_failed = False
         self._scales_memo: tuple[float, bytes, list[float]] = (math.nan, b"", [])
+        #: :meth:`scale_list`'s bare generated code (``False``: it reads externals; ``None``:
+        #: not looked up yet).
+        self._scales_kernel: Callable[[float, FloatArray], list[float]] | Literal[False] | None = None
 
     # -- building -------------------------------------------------------------------------
     def vector(self, outputs: Sequence[Output], where: str | None = None) -> VectorFunction:
@@ -231,16 +234,24 @@ class LocationFunctions:
     def scale_list(self, t: float, y: FloatArray) -> list[float] | None:
         """The band scales of all atoms at ``(t, y)`` (memoised on the last point), or
         ``None`` when they are not available or not finite there."""
-        fn = self.scales_function
-        if fn is None:
-            return None
+        kernel = self._scales_kernel
+        if kernel is None:
+            fn = self.scales_function
+            if fn is None:
+                return None
+            kernel = self._scales_kernel = fn.state_kernel() or False
         yb = y.tobytes()
         memo = self._scales_memo
         if t == memo[0] and yb == memo[1]:
             return memo[2]
         try:
-            ext = self.loc.external_values(fn.externals, t, y) if fn.externals else ()
-            vals = [float(v) for v in fn.point(t, fn.select(y), ext)]
+            if kernel:  # the generated code called directly (no externals)
+                vals = list(map(float, kernel(t, y)))
+            else:
+                fn = self.scales_function
+                assert fn is not None
+                ext = self.loc.external_values(fn.externals, t, y)
+                vals = [float(v) for v in fn.point(t, fn.select(y), ext)]
         except (EvaluationError, ArithmeticError, ValueError, TypeError):
             return None
         if not math.isfinite(sum(vals)) and not all(math.isfinite(v) for v in vals):  # (sum: may overflow)

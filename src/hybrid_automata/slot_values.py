@@ -63,6 +63,9 @@ class SlotValues:
         self._event_tol = event_tol
         self._resting_kinds = [a.kind in ("ge", "gt") for a in self.atoms]
         self._resting_rows = np.flatnonzero(self._resting_kinds)
+        self._resting_list: list[int] = self._resting_rows.tolist()
+        self._mask: list[bool] | None = None  # the location's affine_mask, read on first use
+        self._mask_read = False
         self._near = [self._cap] * len(self.atoms)
         self._last_t: float | None = None
         self._last_y: bytes = b""
@@ -84,7 +87,9 @@ class SlotValues:
         self._signs: tuple[np.ndarray, np.ndarray] | None = None
         self._rows: Any = False  # _affine_rows, computed on first use
         self._slot_shape: Any = False  # affine_slot_shape, computed on first use
-        self._step_key: Any = None  # the solver step _step_rows is for
+        self._step_key: Any = _NO_STEP  # the solver step (an RK interpolant) _step_rows is for
+        #: That step's t_min, t_max, t_old and h.
+        self._step_span: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
         self._step_rows: list[list[float]] = []  # C Q of that step, per slot column
         self._step_e: list[float] = []
         self._point_fn: Callable[[float, np.ndarray], list[float]] | None = None
@@ -124,8 +129,10 @@ class SlotValues:
         ahead: list[float] | None = None
         h = 0.0
         fns = self._loc.functions
-        for i, s in enumerate(raw):
-            if not self._resting_kinds[i] or abs(s) > self._near[i]:
+        near = self._near
+        for i in self._resting_list:
+            s = raw[i]
+            if abs(s) > near[i]:
                 continue
             a = self.atoms[i]
             if scales is None and view is None:
@@ -139,11 +146,13 @@ class SlotValues:
             else:
                 assert view is not None
                 band = view.band(a)
-            self._near[i] = min(_NEAR * band, self._cap)
+            near[i] = min(_NEAR * band, self._cap)
             if abs(s) > band:
                 continue
             if scales is not None:
-                mask = fns.affine_mask
+                if not self._mask_read:
+                    self._mask, self._mask_read = fns.affine_mask, True
+                mask = self._mask
                 if mask is not None and mask[col]:  # the finite difference in closed form
                     found = self._slope_in_step(t, col)
                     if found is None:
@@ -176,14 +185,16 @@ class SlotValues:
         if not self.following or self.trajectory is not None:
             return None
         interp = current_interpolant()
-        if interp is None or type(interp).__name__ != "RkDenseOutput":
-            return None
-        if not interp.t_min <= t <= interp.t_max:
-            return None
         if interp is not self._step_key:
+            if interp is None or type(interp).__name__ != "RkDenseOutput":
+                return None
             C, self._step_e = self._loc.functions.affine_slope_rows
             self._step_key, self._step_rows = interp, (C @ interp.Q).tolist()
-        x = (t - interp.t_old) / interp.h
+            self._step_span = (interp.t_min, interp.t_max, interp.t_old, interp.h)
+        t_min, t_max, t_old, h = self._step_span
+        if not t_min <= t <= t_max:
+            return None
+        x = (t - t_old) / h
         d, xk = 0.0, 1.0
         for k, q in enumerate(self._step_rows[col]):
             d += (k + 1) * q * xk
@@ -453,6 +464,9 @@ class SlotValues:
 
 
 _EPS = float(np.finfo(float).eps)
+
+#: No solver step yet (``None`` means outside a step).
+_NO_STEP = object()
 
 #: No band is wider than this many ``event_tol`` (a cheap pre-test before a band is computed).
 _BAND_CAP = 1e7

@@ -85,7 +85,8 @@ class Expression:
 
     @cached_property
     def names(self) -> frozenset[str]:
-        return frozenset(str(s) for s in self.sym.free_symbols)
+        # (a Symbol's name is its text: ``str`` would run sympy's printer for each)
+        return frozenset(s.name if type(s) is sympy.Symbol else str(s) for s in self.sym.free_symbols)
 
     def substitute(self, values: Mapping[str, float]) -> sympy.Expr:
         """Return ``sym`` with the named symbols replaced by numbers (:func:`replace_numbers`:

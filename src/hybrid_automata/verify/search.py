@@ -49,6 +49,7 @@ __all__ = [
     "clear_cache",
     "format_value",
     "hypothesis_search",
+    "override_value",
     "reproduce_command",
     "run_example",
     "search_property",
@@ -76,6 +77,15 @@ def format_value(value: Any) -> str:
     return str(value)
 
 
+def override_value(value: Any) -> Any:
+    """``value`` as :meth:`SpecBuilder.build` hands it to the loader: a finite float as
+    itself (what the YAML reading of its :func:`format_value` text gives, without the YAML
+    parse that costs a fifth of a build), anything else as that text."""
+    if type(value) is float and math.isfinite(value):
+        return value
+    return format_value(value)
+
+
 @dataclass(frozen=True)
 class SpecBuilder:
     """Loads ``path`` with the drawn values as ``--set`` overrides (after ``overrides``), exactly
@@ -90,7 +100,7 @@ class SpecBuilder:
 
         ov: dict[str, Any] = dict(self.overrides)
         for (_group, name), value in values.items():
-            ov[name] = format_value(value)
+            ov[name] = override_value(value)
         spec = load_spec(self.path, overrides=ov, t_end=self.t_end)
         return spec.automaton, spec.options
 
