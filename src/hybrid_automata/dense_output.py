@@ -17,6 +17,7 @@ __all__ = [
     "StepSpans",
     "StepStack",
     "dense_bytes",
+    "many_segments_flat",
     "many_segments_values",
     "ode_solution",
     "rk_arrays",
@@ -252,6 +253,17 @@ def many_segments_values(denses: Sequence[Any], points: Sequence[FloatArray]) ->
     one array expression for all of them (the formula and step choice of
     :func:`solution_values`), values of shape (n_k, n_vars). ``None`` unless the steps of
     all segments are ascending RK23/RK45 ones, or all ascending DOP853 ones."""
+    counts = [len(p) for p in points]
+    flat = many_segments_flat(denses, np.concatenate(points) if points else np.empty(0), counts)
+    if flat is None:
+        return None
+    return np.split(flat, np.cumsum(counts)[:-1]) if points else []
+
+
+def many_segments_flat(denses: Sequence[Any], ts: FloatArray, counts: Sequence[int]) -> FloatArray | None:
+    """:func:`many_segments_values` with the points of all segments given flat (``counts[k]``
+    of them for segment ``k``, in order) and their values returned flat, shape
+    ``(len(ts), n_vars)``: the same numbers, without splitting and joining."""
     interps: list[Any] = []
     first: list[int] = []
     for dense in denses:
@@ -264,16 +276,13 @@ def many_segments_values(denses: Sequence[Any], points: Sequence[FloatArray]) ->
     stack = step_stack(interps)
     if stack is None:
         return None
-    counts = [len(p) for p in points]
-    if not sum(counts):
-        return [np.empty((0, stack.y_old.shape[1])) for _ in points]
+    if not len(ts):
+        return np.empty((0, stack.y_old.shape[1]))
     ends = [*first[1:], len(interps)]
-    ts = np.concatenate(points)
-    # The step of a point: the last one starting before it (as OdeSolution's side="left"),
-    # kept within the point's own segment.
     seg = np.searchsorted(stack.t_old, ts, side="left") - 1
     seg = np.clip(seg, np.repeat(first, counts), np.repeat(ends, counts) - 1)
-    return np.split(stack.values(seg, ts), np.cumsum(counts)[:-1])
+    values: FloatArray = stack.values(seg, ts)
+    return values
 
 
 class PiecewiseDense:

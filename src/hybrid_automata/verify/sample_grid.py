@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..dense_output import many_segments_values
+from ..dense_output import many_segments_flat, many_segments_values
 from ..model import FloatArray
 from ..trajectory import Segment, Trajectory
 
@@ -109,7 +109,7 @@ def _grid_points(
     else:
         lin = t0[:, None][:, :points]
     pieces = [seg.ts for seg in segments] + [lin.ravel()]
-    owners = [np.full(len(seg.ts), k) for k, seg in enumerate(segments)] + [np.repeat(every, lin.shape[1])]
+    owners = [np.repeat(every, [len(seg.ts) for seg in segments]), np.repeat(every, lin.shape[1])]
     if max_dt is not None:
         for k in np.flatnonzero(t1 > t0):
             extra = np.linspace(t0[k], t1[k], math.ceil((t1[k] - t0[k]) / max_dt) + 1)
@@ -145,6 +145,15 @@ def _grid_states(segments: Sequence[Segment], times: FloatArray, owner: IntArray
     out[after] = ends[owner[after]]
     if not inner.any():
         return out
+    counts = np.bincount(owner[inner], minlength=len(segments))  # inner points per segment
+    with_inner = np.flatnonzero(counts).tolist()
+    if all(len(segments[k].ts) > 1 and segments[k].dense is not None for k in with_inner):
+        # the usual case: every segment with points inside has a dense output, and the values
+        # of all of them come in one array expression, in order
+        flat = many_segments_flat([segments[k].dense for k in with_inner], times[inner], counts[with_inner])
+        if flat is not None:
+            out[inner] = flat
+            return out
     bounds = np.searchsorted(owner, np.arange(len(segments) + 1))
     parts = [slice(int(bounds[k]), int(bounds[k + 1])) for k in range(len(segments))]
     dense = [k for k, seg in enumerate(segments)
