@@ -150,7 +150,8 @@ def _grid_states(segments: Sequence[Segment], times: FloatArray, owner: IntArray
     if all(len(segments[k].ts) > 1 and segments[k].dense is not None for k in with_inner):
         # the usual case: every segment with points inside has a dense output, and the values
         # of all of them come in one array expression, in order
-        flat = many_segments_flat([segments[k].dense for k in with_inner], times[inner], counts[with_inner])
+        denses = [segments[k].dense for k in with_inner]
+        flat = many_segments_flat(denses, times[inner], counts[with_inner].tolist())
         if flat is not None:
             out[inner] = flat
             return out
