@@ -24,6 +24,10 @@ __all__ = ["DiscretePhase", "RunStop"]
 #: back within this many steps (see :meth:`DiscretePhase.euler_reenters`).
 EULER_REENTRY_STEPS = 10
 
+#: How many point views :meth:`DiscretePhase.view` keeps per location (a jump asks for
+#: several at the same instant: before and after it, with and without spent surfaces).
+_VIEWS = 4
+
 
 class RunStop(Exception):
     """Raised from inside the integrator to end the run with a cause."""
@@ -68,7 +72,7 @@ class DiscretePhase:
         self.scales = AtomScales(dict(automaton.parameters))
         self.spent: set[str] = set()
         self._slots: dict[str, SlotValues] = {}
-        self._views: dict[str, tuple[tuple[float, bytes, frozenset[str]], PointView]] = {}
+        self._views: dict[str, dict[tuple[float, bytes, frozenset[str]], PointView]] = {}
         #: Robustness trees of conditions that do not depend on the point, by (id of the
         #: location's SlotValues, id of the condition) (see hybrid_automata.segment_events).
         self.robustness: dict[tuple[int, int], Any] = {}
@@ -76,19 +80,29 @@ class DiscretePhase:
     def view(
         self, loc: CompiledLocation, t: float, y: FloatArray, spent: set[str] | None = None
     ) -> PointView:
-        """The point view of ``loc`` at ``(t, y)`` (the last one per location is reused; one at
-        the same point with other spent surfaces shares its values, bands and slopes)."""
+        """The point view of ``loc`` at ``(t, y)``: the last :data:`_VIEWS` per location are
+        reused, and a new one at the point of one of them (other spent surfaces) shares its
+        values, bands and slopes."""
         frozen = frozenset(spent) if spent else frozenset()
-        key = (t, y.tobytes(), frozen)
-        cached = self._views.get(loc.name)
-        if cached is not None and cached[0] == key:
-            return cached[1]
+        yb = y.tobytes()
+        key = (t, yb, frozen)
+        recent = self._views.get(loc.name)
+        if recent is None:
+            recent = self._views[loc.name] = {}
+        else:
+            found = recent.get(key)
+            if found is not None:
+                return found
         view = PointView(
             loc, t, y, event_tol=self.opt.event_tol, scales=self.scales, rhs=self.rhs, spent=frozen
         )
-        if cached is not None and cached[0][0] == t and cached[0][1] == key[1]:
-            view.share_point(cached[1])
-        self._views[loc.name] = (key, view)
+        for (t_k, y_k, _), other in recent.items():
+            if t_k == t and y_k == yb:
+                view.share_point(other)
+                break
+        if len(recent) >= _VIEWS:
+            del recent[next(iter(recent))]
+        recent[key] = view
         return view
 
     def slots(self, loc: CompiledLocation) -> SlotValues:
