@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 import scipy.optimize
 
-from .dense_output import rk_arrays, step_spans
+from .dense_output import rk_arrays, step_spans, successive_powers
 from .events import SegmentEvent
 from .step_bounds import short_segment_steps
 from .stepping import point_evaluator
@@ -295,7 +295,7 @@ def _rk_states(
     else:
         x = (times - a[:, None]) / h[:, None]
         x[full] = _fractions(k)
-        powers = np.cumprod(np.repeat(x[:, None, :], order, axis=1), axis=1)  # (m, order, k + 1)
+        powers = successive_powers(x, order, 1)  # (m, order, k + 1)
     states = np.matmul(Q, powers)
     states *= h[:, None, None]
     states += y_old[:, :, None]

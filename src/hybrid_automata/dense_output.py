@@ -25,6 +25,7 @@ __all__ = [
     "solution_values",
     "step_spans",
     "step_stack",
+    "successive_powers",
 ]
 
 
@@ -156,11 +157,31 @@ def step_stack(interps: Sequence[Any]) -> StepStack | None:
     )
 
 
+def successive_powers(x: FloatArray, count: int, axis: int) -> FloatArray:
+    """``x, x^2, ..., x^count`` along a new axis ``axis`` of ``x``'s shape, each the one before
+    times ``x``: the numbers of ``np.cumprod(np.repeat(np.expand_dims(x, axis), count, axis),
+    axis)``, several times faster (numpy's accumulation along a short axis is slow)."""
+    shape = list(np.shape(x))
+    shape.insert(axis, count)
+    out: FloatArray = np.empty(shape)
+    index: list[Any] = [slice(None)] * len(shape)
+    previous = None
+    for j in range(count):
+        index[axis] = j
+        here = out[tuple(index)]  # a view: writing into it writes ``out``
+        if previous is None:
+            here[...] = x
+        else:
+            np.multiply(previous, x, out=here)
+        previous = here
+    return out
+
+
 def _rk_values(stack: tuple[FloatArray, ...], seg: np.ndarray, ts: FloatArray) -> FloatArray:
     """Values (n, n_vars) at ``ts`` of the RK steps ``seg`` of a :func:`rk_arrays` stack."""
     t_old, h, Q, y_old = stack
     x = (ts - t_old[seg]) / h[seg]
-    powers = np.cumprod(np.repeat(x[:, None], Q.shape[2], axis=1), axis=1)  # (n, order + 1)
+    powers = successive_powers(x, Q.shape[2], 1)  # (n, order + 1)
     values: FloatArray = y_old[seg] + h[seg, None] * np.einsum("nvo,no->nv", Q[seg], powers)
     return values
 

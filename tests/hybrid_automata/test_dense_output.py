@@ -5,8 +5,18 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.integrate
+from hypothesis import given
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import array_shapes, arrays
 
-from hybrid_automata.dense_output import PiecewiseDense, dense_bytes, rk_stack, solution_values, step_spans
+from hybrid_automata.dense_output import (
+    PiecewiseDense,
+    dense_bytes,
+    rk_stack,
+    solution_values,
+    step_spans,
+    successive_powers,
+)
 from hybrid_automata.stepping import integrate_flow
 
 
@@ -177,3 +187,18 @@ def test_another_scipys_solution_is_constructed(monkeypatch: pytest.MonkeyPatch)
     ts = np.array([0.0, 1.0])
     sol = dense_output.ode_solution(ts, [object()])
     assert dense_output._FAST_SOLUTION is False and isinstance(sol, scipy.integrate.OdeSolution)
+
+
+@given(
+    arrays(np.float64, array_shapes(min_dims=1, max_dims=2, min_side=0, max_side=9),
+           elements=st.floats(-1e3, 1e3)),
+    st.integers(0, 8),
+    st.data(),
+)
+def test_successive_powers_are_numpys_cumulative_products_bit_for_bit(
+    x: np.ndarray, count: int, data: st.DataObject
+) -> None:
+    axis = data.draw(st.integers(0, x.ndim))
+    expected = np.cumprod(np.repeat(np.expand_dims(x, axis), count, axis=axis), axis=axis)
+    found = successive_powers(x, count, axis)
+    assert found.shape == expected.shape and found.tobytes() == expected.tobytes()
