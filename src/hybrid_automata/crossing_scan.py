@@ -273,7 +273,7 @@ def _fractions(k: int) -> np.ndarray:
 @functools.cache
 def _powers(k: int, order: int) -> np.ndarray:
     """``[x, x^2, ..., x^order]`` at :func:`_fractions`, shape (order, k + 1) (read-only)."""
-    out = np.cumprod(np.repeat(_fractions(k)[None, :], order, axis=0), axis=0)
+    out = successive_powers(_fractions(k), order, 0)
     out.flags.writeable = False
     return out
 

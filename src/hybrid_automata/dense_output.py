@@ -300,6 +300,8 @@ def many_segments_flat(denses: Sequence[Any], ts: FloatArray, counts: Sequence[i
     if not len(ts):
         return np.empty((0, stack.y_old.shape[1]))
     ends = [*first[1:], len(interps)]
+    # The step of a point: the last one starting before it (as OdeSolution's side="left"),
+    # kept within the point's own segment.
     seg = np.searchsorted(stack.t_old, ts, side="left") - 1
     seg = np.clip(seg, np.repeat(first, counts), np.repeat(ends, counts) - 1)
     values: FloatArray = stack.values(seg, ts)

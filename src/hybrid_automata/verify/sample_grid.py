@@ -130,8 +130,8 @@ def _grid_points(
 def _grid_states(segments: Sequence[Segment], times: FloatArray, owner: IntArray, nv: int) -> FloatArray:
     """The states at the flat sample times ``times`` of segments ``owner`` (as :func:`_states` for
     each segment: its own end points exactly, the dense output inside), the dense outputs of
-    all RK segments evaluated together
-    (:func:`~hybrid_automata.dense_output.many_segments_values`)."""
+    all RK segments evaluated together (:func:`~hybrid_automata.dense_output.many_segments_flat`
+    when every segment with points inside has one, else per segment where needed)."""
     out = np.empty((len(times), nv))
     if not len(times):
         return out
@@ -157,15 +157,12 @@ def _grid_states(segments: Sequence[Segment], times: FloatArray, owner: IntArray
             return out
     bounds = np.searchsorted(owner, np.arange(len(segments) + 1))
     parts = [slice(int(bounds[k]), int(bounds[k + 1])) for k in range(len(segments))]
-    dense = [k for k, seg in enumerate(segments)
-             if len(seg.ts) > 1 and seg.dense is not None and inner[parts[k]].any()]
+    dense = [k for k in with_inner if len(segments[k].ts) > 1 and segments[k].dense is not None]
     inside = [times[parts[k]][inner[parts[k]]] for k in dense]
     found = many_segments_values([segments[k].dense for k in dense], inside)
     batched = dict(zip(dense, found, strict=True)) if found is not None else {}
-    for k, seg in enumerate(segments):
-        mask = inner[parts[k]]
-        if not mask.any():
-            continue
+    for k in with_inner:
+        seg, mask = segments[k], inner[parts[k]]
         values = batched.get(k)
         if values is None:
             values = _states(seg, times[parts[k]], nv)[mask]
