@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Sequence
+from typing import Any
 
 from . import __version__
 from .errors import HybridAutomatonError, SpecError
@@ -38,8 +39,15 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(EXIT_INVALID)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The ``hybrid`` parser with every sub-command of the entry-point group."""
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The ``hybrid`` parser with the sub-commands of the entry-point group.
+
+    With ``argv`` whose first word names a command, only that command's entry point is
+    loaded (its imports are all a run pays for: ``hybrid verify`` does not import the robot
+    plug-in's commands); every entry point otherwise (no command, ``--help``, an unknown
+    name: the listing and the error need them all), and also when the entry point of that
+    name did not register a command of that name.
+    """
     from .plugins import command_entry_points  # imports the model (sympy): inside main's Ctrl-C guard
 
     parser = _Parser(
@@ -50,13 +58,22 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"hybrid {__version__}")
     sub = parser.add_subparsers(title="commands", metavar="COMMAND", parser_class=_Parser)
-    for ep in command_entry_points():
+    entry_points = command_entry_points()
+    wanted = argv[0] if argv and not argv[0].startswith("-") else None
+    named = [ep for ep in entry_points if ep.name == wanted]
+    _register(sub, named)
+    if wanted not in sub.choices:
+        _register(sub, [ep for ep in entry_points if ep not in named])
+    return parser
+
+
+def _register(sub: Any, entry_points: Sequence[Any]) -> None:
+    for ep in entry_points:
         try:
             register = ep.load()
             register(sub)
         except Exception as exc:  # a broken plug-in must not take the CLI down
             print(f"hybrid: warning: command {ep.name!r} could not be loaded: {exc}", file=sys.stderr)
-    return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -72,8 +89,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _main(argv: Sequence[str] | None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    words = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser(words)
+    args = parser.parse_args(words)
     handler = getattr(args, "handler", None)
     if handler is None:
         parser.print_help(sys.stderr)

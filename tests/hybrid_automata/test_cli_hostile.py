@@ -158,7 +158,7 @@ def test_csv_to_stdout(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> No
 
 def test_ctrl_c_anywhere_in_main_is_one_line(monkeypatch: pytest.MonkeyPatch,
                                              capsys: pytest.CaptureFixture[str]) -> None:
-    def interrupted() -> None:
+    def interrupted(_argv: object = None) -> None:
         raise KeyboardInterrupt
 
     monkeypatch.setattr(cli, "build_parser", interrupted)  # e.g. while importing the commands
