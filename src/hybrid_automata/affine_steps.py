@@ -92,7 +92,7 @@ def step_polys(
     ``Q``), its generated function looked up once: ``polys(interp, X)`` gives
     ``slot_polys``' triple and whether some slot is a :class:`NearSlot`. ``None`` when no
     slot is affine."""
-    shape = slots.affine_slot_shape()
+    shape = slots.affine.shape()
     if shape is None:
         return None
     structure, values, kinds = shape
@@ -122,7 +122,7 @@ _POLYS: dict[tuple[Any, int], Callable[..., Any]] = {}
 
 def _polys_function(structure: tuple[Any, ...], K: int) -> Callable[..., Any]:
     """The straight-line code of :func:`slot_polys` for slots of the affine ``structure``
-    (:meth:`~hybrid_automata.slot_values.SlotValues.affine_slot_shape`) and interpolants with
+    (:meth:`~hybrid_automata.slot_values.SlotValues.affine` ``.shape()``) and interpolants with
     ``K`` columns of ``Q``. Per step: each variable's travel ``h sum_k |Q_vk|`` once; per
     slot its value at the step's start ``s0 = c . y_old + e t_old + d``, the crude bound
     ``B``, the band bound ``beta``, the rounding margin (:data:`ULPS` ulps of the terms

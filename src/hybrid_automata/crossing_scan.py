@@ -148,7 +148,7 @@ def steps_to_scan(
 
     A step needs no scan for an event that provably cannot change sign twice in it: the
     solver's own test between the step's ends sees a single change. Affine atoms are decided
-    per step (:meth:`~hybrid_automata.slot_values.SlotValues.step_signs`): a slot keeps its
+    per step (:meth:`~hybrid_automata.affine_slots.AffineSlots.step_signs`): a slot keeps its
     sign, or moves monotonically (at most one zero). The event's tree
     (:attr:`SegmentEvent.decided_by`) is a ``min``/``max`` of slots, so its sign is a function
     of the slots' signs (a conjunction is negative once one atom is): it is decided when
@@ -168,7 +168,7 @@ def steps_to_scan(
     for ev in events:
         if ev.slots is None or ev.decided_by is None or ev.offset or ev.gate > -math.inf:
             return None, events
-        if not ev.slots.has_affine_atoms:
+        if not ev.slots.affine.any:
             return None, events
     spans = step_spans(sol.sol)
     if spans is None or len(spans.t_old) != n_steps:
@@ -176,7 +176,7 @@ def steps_to_scan(
     undecided: list[np.ndarray] = []
     for ev in events:
         assert ev.slots is not None and ev.decided_by is not None
-        found = ev.slots.step_signs(spans)
+        found = ev.slots.affine.step_signs(spans)
         if found is None:
             return None, events
         slot_signs, moving = found

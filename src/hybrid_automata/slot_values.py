@@ -10,8 +10,8 @@ from typing import Any
 
 import numpy as np
 
+from .affine_slots import AffineSlots
 from .boundary import BoundaryError, PointView, atoms_ahead, probe_step
-from .dense_output import StepSpans
 from .errors import HybridAutomatonError
 from .expressions import Atom
 from .runtime import CompiledLocation
@@ -83,10 +83,8 @@ class SlotValues:
         self.following = False
         #: A finished segment's dense output the points lie on (for the scan), or ``None``.
         self.trajectory: Any = None
-        self._signs_key: StepSpans | None = None
-        self._signs: tuple[np.ndarray, np.ndarray] | None = None
-        self._rows: Any = False  # _affine_rows, computed on first use
-        self._slot_shape: Any = False  # affine_slot_shape, computed on first use
+        #: What the affine atoms among the slots let the scan decide over a step.
+        self.affine = AffineSlots(loc, self._columns, [a.kind for a in self.atoms], event_tol)
         self._step_key: Any = _NO_STEP  # the solver step (an RK interpolant) _step_rows is for
         #: That step's t_min, t_max, t_old and h.
         self._step_span: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
@@ -340,106 +338,9 @@ class SlotValues:
             self._grid_psi = None
         return self._grid_raw
 
-    def step_signs(self, spans: StepSpans) -> tuple[np.ndarray, np.ndarray] | None:
-        """What the dense output lets each slot do over each step (the scan's skip rule):
-        the sign a slot provably keeps (-1 or +1; 0 where not known) and whether it provably
-        moves monotonically off its resting band (bool), both of shape (n_slots, m).
-
-        Only affine atoms (``s = c . y + e t + d``,
-        :attr:`~hybrid_automata.location_functions.LocationFunctions.affine_atoms`) are
-        decided. Over step ``j`` (length ``h``), ``beta`` bounds the atom's band
-        (``event_tol (1 + sum_k |c_k| (1 + |y_k|) + |e| (1 + |t|))`` with ``|y_k|`` at most its
-        start value plus ``P max |coeffs|``, :class:`~hybrid_automata.dense_output.StepSpans`):
-
-        * it keeps its sign when ``|s(start)| > B + beta``, ``B = sum_p |c . coeffs_p| + |e| h``
-          bounding how far ``s`` moves; then ``psi = s`` throughout;
-        * it moves when its slope provably exceeds ``beta`` throughout
-          (:meth:`~hybrid_automata.dense_output.StepSpans.linear_bounds`): ``s`` is strictly
-          monotone, never resting, so it has at most one zero in the step.
-
-        Rounding is covered by a margin of a few hundred ulps of the terms. Remembered for the
-        last ``spans`` (by identity). ``None`` when no atom is affine or the values at the
-        steps' starts cannot be computed."""
-        if spans is self._signs_key:
-            return self._signs
-        self._signs_key = spans
-        self._signs = None
-        rows = self._affine_rows()
-        if rows is None:
-            return None
-        C, abs_CT, abs_e, affine = rows
-        try:
-            s0 = np.asarray(self._loc.atom_values_grid(spans.t_old, spans.y_old.T), dtype=float)
-        except (HybridAutomatonError, ArithmeticError, ValueError, TypeError):
-            return None
-        s0 = s0[self._columns].T
-        h = np.abs(spans.t_new - spans.t_old)[:, None]
-        moves, floor = spans.linear_bounds(C)  # (m, n_slots)
-        # sum_k |c_k| (1 + |y_k|) over the step, with |y_k| <= |y_old_k| + P max |coeffs|
-        span = spans.coeffs.shape[2] * np.abs(spans.coeffs).max(axis=(1, 2))
-        size = (1.0 + np.abs(spans.y_old)) @ abs_CT + span[:, None] * abs_CT.sum(axis=0)
-        if abs_e is not None:  # atoms that read t
-            moves = moves + abs_e * h
-            floor = floor - abs_e * h
-            size = size + abs_e * (1.0 + np.maximum(np.abs(spans.t_old), np.abs(spans.t_new)))[:, None]
-        beta = self._event_tol * (1.0 + size)
-        slack = 256 * _EPS * (size + np.abs(s0) + moves)
-        with np.errstate(invalid="ignore"):
-            kept = (np.abs(s0) > moves + beta + slack) & affine
-            moving = (floor - slack > beta * h) & (h > 0) & affine
-        self._signs = (np.where(kept, np.sign(s0), 0.0).T, moving.T)
-        return self._signs
-
     @property
     def event_tol(self) -> float:
         return self._event_tol
-
-    def affine_slot_shape(self) -> tuple[tuple[Any, ...], tuple[float, ...], list[str]] | None:
-        """The slots' affine forms for generated code: ``(structure, values, kinds)`` where
-        ``structure`` has per slot ``None`` (not affine) or ``(variables, reads_t)`` for
-        ``s = sum_v c_v y_v + e t + d`` (``variables`` the indices with ``c_v != 0``),
-        ``values`` holds per affine slot ``c_v, |c_v|`` for each of its variables, then ``e``
-        if it reads ``t``, then ``d``; ``kinds`` the atoms' kinds. ``None`` when no slot's
-        atom is affine. (The structure is shared by models that differ in parameters.)"""
-        if self._slot_shape is False:
-            C_all, e_all, d_all, affine_all = self._loc.functions.affine_atoms_with_constants
-            cols = self._columns
-            if not affine_all[cols].any():
-                self._slot_shape = None
-            else:
-                structure: list[tuple[tuple[int, ...], bool] | None] = []
-                values: list[float] = []
-                for col in cols:
-                    if not affine_all[col] or not math.isfinite(d_all[col]):
-                        structure.append(None)
-                        continue
-                    used = tuple(int(v) for v in np.flatnonzero(C_all[col]))
-                    structure.append((used, bool(e_all[col])))
-                    for v in used:
-                        values += [float(C_all[col, v]), abs(float(C_all[col, v]))]
-                    if e_all[col]:
-                        values.append(float(e_all[col]))
-                    values.append(float(d_all[col]))
-                self._slot_shape = (tuple(structure), tuple(values), [a.kind for a in self.atoms])
-        return self._slot_shape
-
-    @property
-    def has_affine_atoms(self) -> bool:
-        """Whether :meth:`step_signs` can decide anything (some slot's atom is affine)."""
-        return self._affine_rows() is not None
-
-    def _affine_rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, np.ndarray] | None:
-        """``(C, |C|^T, |e| or None, affine)`` of the slots' atoms, or ``None`` when none is affine."""
-        if self._rows is False:
-            C_all, e_all, affine_all = self._loc.functions.affine_atoms
-            cols = self._columns
-            affine = affine_all[cols]
-            if not affine.any():
-                self._rows = None
-            else:
-                e = np.abs(e_all[cols])
-                self._rows = (C_all[cols], np.abs(C_all[cols]).T.copy(), e if e.any() else None, affine)
-        return self._rows
 
     def grid(self, ts: np.ndarray, ys: np.ndarray) -> np.ndarray:
         """``psi`` at every grid point: shape (n_slots, n_points); ``ys`` is (n_vars, n_points).
@@ -462,8 +363,6 @@ class SlotValues:
         self._grid_psi = psi
         return psi
 
-
-_EPS = float(np.finfo(float).eps)
 
 #: No solver step yet (``None`` means outside a step).
 _NO_STEP = object()

@@ -100,7 +100,7 @@ def _claims(automaton: HybridAutomaton, monkeypatch: pytest.MonkeyPatch, **optio
         spans = step_spans(sol.sol)
         if need is not None and spans is not None:
             for ev in events:
-                signs = ev.slots.step_signs(spans)
+                signs = ev.slots.affine.step_signs(spans)
                 seen.append((sol, ev, spans, signs))
         return need, kept
 
