@@ -1,18 +1,25 @@
 """Verification throughput: simulations per second of ``hybrid verify`` campaigns.
 
-For each spec it first runs the campaign in this process (``jobs=1``) counting the
-simulations it makes (every distinct example, shrinking included; properties share runs),
-then times the same campaign with ``--jobs 1`` and ``--jobs 2`` (worker processes; same
-units, same simulations). The plain baseline is a minimal hand-written ``solve_ivp`` loop of
-the bouncing ball (terminal event on impact, reset, restart; the spec's method and
-tolerances, the simulator's default step bound ``t_end / 100``, dense output) over the same
-drop heights and restitutions, in one process: it stops after the project's number of
+For each spec it first runs each campaign in this process counting the simulations it
+makes (every distinct example, shrinking included; properties share runs), then times:
+
+* ``command``: the campaign as ``hybrid verify SPEC --examples N --seed S`` runs it (one
+  process, no batches: each property's examples in one hypothesis search), the figure of
+  issue 11's target; imports and the spec's first load are not timed;
+* ``jobs 1`` and ``jobs 2``: the campaign split into batches of ``N // 4`` examples
+  (``--batch-size``, the parallel units), on one process and on two worker processes (same
+  units, same simulations).
+
+The plain baseline is a minimal hand-written ``solve_ivp`` loop of the bouncing ball
+(terminal event on impact, reset, restart; the spec's method and tolerances, the simulator's
+default step bound ``t_end / 100``, dense output) over the same drop heights and
+restitutions as each campaign, in one process: it stops after the project's number of
 impacts where the project's run ended ``zeno``, and at ``t_end`` otherwise, as the project's
 run did. The same hand loop also runs on two worker processes (``hand loop x2``: the runs
 dealt alternately to two forked workers of a ``ProcessPoolExecutor`` started inside the
 timing, as ``--jobs 2`` starts its pool), the ceiling a two-job campaign can approach on the
 machine. Medians of ``--repeat`` interleaved rounds; the last line gives each rate as a
-fraction of the hand loop's on as many processes, the figure that does not move with the
+fraction of its hand loop's on as many processes, the figure that does not move with the
 machine's speed.
 
 Run: ``python benchmarks/bench_verify.py [--specs ball,case] [--examples 50] [--repeat 3]``
@@ -132,30 +139,39 @@ def main() -> None:
         n = args.examples if key == "ball" else args.case_examples
         batch = max(1, n // 4)
         runs = count_simulations(path, n, args.seed, batch)
+        plain = count_simulations(path, n, args.seed, None)  # the command as typed: no batches
         spec = load_spec(path)
         opt = spec.options
         nominal = {"g": float(spec.automaton.parameters.get("g", 9.81)), "t_end": opt.t_end,
                    "rtol": opt.rtol, "atol": opt.atol}
-        sims = len(runs)
-        times: dict[str, list[float]] = {"jobs 1": [], "jobs 2": [], "hand loop": [], "hand loop x2": []}
+        ball = key == "ball"
+        rows: dict[str, tuple[int, list[float]]] = {
+            "command": (len(plain), []), "hand loop (command)": (len(plain), []),
+            "jobs 1": (len(runs), []), "jobs 2": (len(runs), []),
+            "hand loop": (len(runs), []), "hand loop x2": (len(runs), []),
+        }
         for _ in range(args.repeat):
-            times["jobs 1"].append(campaign_time(path, n, args.seed, batch, 1))
-            if key == "ball":
-                times["hand loop"].append(hand_time(runs, nominal, 1))
-            times["jobs 2"].append(campaign_time(path, n, args.seed, batch, 2))
-            if key == "ball":
-                times["hand loop x2"].append(hand_time(runs, nominal, 2))
-        print(f"{path}: --examples {n} --batch-size {batch} --seed {args.seed}: {sims} simulations, "
-              f"{sum(r[2] for r in runs)} jumps")
-        for name, ts in times.items():
+            rows["command"][1].append(campaign_time(path, n, args.seed, None, 1))
+            if ball:
+                rows["hand loop (command)"][1].append(hand_time(plain, nominal, 1))
+            rows["jobs 1"][1].append(campaign_time(path, n, args.seed, batch, 1))
+            if ball:
+                rows["hand loop"][1].append(hand_time(runs, nominal, 1))
+            rows["jobs 2"][1].append(campaign_time(path, n, args.seed, batch, 2))
+            if ball:
+                rows["hand loop x2"][1].append(hand_time(runs, nominal, 2))
+        print(f"{path}: --examples {n} --seed {args.seed}: {len(plain)} simulations, "
+              f"{sum(r[2] for r in plain)} jumps (command); --batch-size {batch}: {len(runs)} simulations, "
+              f"{sum(r[2] for r in runs)} jumps (jobs 1, jobs 2)")
+        for name, (sims, ts) in rows.items():
             if ts:
                 med = statistics.median(ts)
-                print(f"  {name:12s} {med:7.2f} s  {sims / med:7.1f} simulations/s")
-        if times["hand loop"]:
+                print(f"  {name:20s} {med:7.2f} s  {sims / med:7.1f} simulations/s")
+        if ball:
             print("  rate / hand loop's: " + ", ".join(
-                f"{name} {statistics.median(times[hand]) / statistics.median(times[name]):.2f}"
-                for name, hand in (("jobs 1", "hand loop"), ("jobs 2", "hand loop x2"))))
-
+                f"{name} {statistics.median(rows[hand][1]) / statistics.median(rows[name][1]):.2f}"
+                for name, hand in (("command", "hand loop (command)"), ("jobs 1", "hand loop"),
+                                   ("jobs 2", "hand loop x2"))))
 
 if __name__ == "__main__":
     main()
