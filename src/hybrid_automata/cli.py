@@ -44,12 +44,10 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
 
     With ``argv`` whose first word names a command, only that command's entry point is
     loaded (its imports are all a run pays for: ``hybrid verify`` does not import the robot
-    plug-in's commands); every entry point otherwise (no command, ``--help``, an unknown
-    name: the listing and the error need them all), and also when the entry point of that
-    name did not register a command of that name.
+    plug-in's commands); none for ``--version``; every entry point otherwise (no command,
+    ``--help``, an unknown name: the listing and the error need them all), and also when the
+    entry point of that name did not register a command of that name.
     """
-    from .plugins import command_entry_points  # imports the model (sympy): inside main's Ctrl-C guard
-
     parser = _Parser(
         prog="hybrid",
         description="Define, simulate, draw and verify hybrid automata.",
@@ -58,6 +56,10 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"hybrid {__version__}")
     sub = parser.add_subparsers(title="commands", metavar="COMMAND", parser_class=_Parser)
+    if argv and argv[0] == "--version":
+        return parser  # (prints the version and exits: no command is needed)
+    from .plugins import command_entry_points  # imports the model (sympy): inside main's Ctrl-C guard
+
     entry_points = command_entry_points()
     wanted = argv[0] if argv and not argv[0].startswith("-") else None
     named = [ep for ep in entry_points if ep.name == wanted]

@@ -29,9 +29,16 @@ def test_a_command_loads_its_own_entry_point_only(command: str) -> None:
     assert _commands(cli.build_parser([command, "spec.yaml"])) == {command}
 
 
-@pytest.mark.parametrize("argv", [None, [], ["--help"], ["--version"], ["nosuch", "spec.yaml"]])
+@pytest.mark.parametrize("argv", [None, [], ["--help"], ["-h", "verify"], ["nosuch", "spec.yaml"]])
 def test_without_a_known_command_every_entry_point_is_loaded(argv: list[str] | None) -> None:
     assert _commands(cli.build_parser(argv)) == _installed()
+
+
+def test_the_version_needs_no_command(capsys: pytest.CaptureFixture[str]) -> None:
+    assert _commands(cli.build_parser(["--version"])) == set()
+    with pytest.raises(SystemExit) as done:
+        cli.main(["--version"])
+    assert done.value.code == 0 and capsys.readouterr().out.startswith("hybrid ")
 
 
 class _EntryPoint:
