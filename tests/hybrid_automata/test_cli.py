@@ -3,16 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import subprocess
-import sys
-from pathlib import Path
 from typing import Any
 
 import pytest
 
 from hybrid_automata import cli, plugins
 
-ROOT = Path(__file__).resolve().parents[2]
+from .fresh_imports import imported_after
 
 
 def _commands(parser: argparse.ArgumentParser) -> set[str]:
@@ -63,11 +60,5 @@ def test_an_entry_point_registering_another_name_loads_all(monkeypatch: pytest.M
 
 
 def test_a_framework_command_does_not_import_the_robot_plug_in() -> None:
-    code = (
-        "import sys\n"
-        "from hybrid_automata.cli import main\n"
-        "code = main(['validate', 'specs/bouncing_ball.yaml'])\n"
-        "print(code, sorted({m.split('.')[0] for m in sys.modules} & {'singularity_avoidance'}))"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
-    assert out.stdout.split()[-2:] == ["0", "[]"], out.stdout + out.stderr
+    code = "from hybrid_automata.cli import main\nassert main(['validate', 'specs/bouncing_ball.yaml']) == 0"
+    assert imported_after(code, ["singularity_avoidance"]) == []

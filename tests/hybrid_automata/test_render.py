@@ -24,6 +24,7 @@ from hybrid_automata.render import (
     write_diagram,
 )
 from tests.hybrid_automata.examples import bouncing_ball
+from tests.hybrid_automata.fresh_imports import imported_after
 from tests.hybrid_automata.render_helpers import NASTY, ROOT, kinematic_states, nasty_graph, parse
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -232,11 +233,8 @@ def test_framework_imports_and_simulates_without_pydot() -> None:
 
 def test_importing_the_framework_does_not_import_pydot_or_matplotlib() -> None:
     code = (
-        "import sys, hybrid_automata, hybrid_automata.simulate, hybrid_automata.graph, "
+        "import hybrid_automata, hybrid_automata.simulate, hybrid_automata.graph, "
         "hybrid_automata.render, hybrid_automata.commands.diagram, hybrid_automata.cli\n"
-        "hybrid_automata.cli.build_parser()\n"
-        "print(sorted(m for m in sys.modules if m.split('.')[0] in ('pydot', 'matplotlib')))"
+        "hybrid_automata.cli.build_parser()"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
-    pydot_modules = [m for m in eval(out.stdout) if m.startswith("pydot")]
-    assert pydot_modules == []
+    assert imported_after(code, ["pydot"]) == []
