@@ -31,7 +31,7 @@ import numpy as np
 import scipy.optimize
 import sympy
 
-from .codegen import Output, VectorFunction
+from .codegen import VectorFunction
 from .errors import EvaluationError, SimulationError
 from .expressions import Atom, Condition, Expression, condition_atoms, evaluate_condition
 from .externals import ExternalValues
@@ -39,12 +39,12 @@ from .location_functions import LocationFunctions
 from .model import (
     CallableAlgebraic,
     CallableFlow,
-    CallableReset,
     Edge,
     FloatArray,
     HybridAutomaton,
     Location,
 )
+from .resets import CompiledResets
 from .scope import CompiledExpression, Scope
 
 __all__ = ["CompiledAutomaton", "CompiledExpression", "CompiledLocation", "LazyLocations", "Scope"]
@@ -321,8 +321,8 @@ class CompiledAutomaton:
         self._atom_fns: dict[tuple[str, sympy.Expr], CompiledExpression] = {}
         self._expr_fns: dict[sympy.Expr, CompiledExpression] = {}
         self.locations: LazyLocations = LazyLocations(self, {loc.name: loc for loc in automaton.locations})
-        self._resets: dict[int, tuple[tuple[int, ...], VectorFunction]] = {}
-        self._reset_kernels: dict[int, Callable[[float, FloatArray], FloatArray] | None] = {}
+        #: The edges' resets, compiled on first use.
+        self.resets = CompiledResets(self)
 
     def atom_fn(self, atom: Atom) -> CompiledExpression:
         """The compiled signed function of ``atom`` (shared by equal signed functions)."""
@@ -333,47 +333,9 @@ class CompiledAutomaton:
         return fn
 
     def apply_reset(self, edge_index: int, t: float, y: FloatArray) -> FloatArray:
-        """State after firing edge ``edge_index`` from ``(t, y)``; unassigned variables keep
-        their value, and every assignment reads the state before the jump."""
-        edge = self.automaton.edges[edge_index]
-        if isinstance(edge.reset, CallableReset):
-            out = np.asarray(edge.reset.fn(t, y.copy()), dtype=float)
-            if out.shape != y.shape:
-                raise SimulationError(
-                    f"edge {edge_index}: plug-in reset returned shape {out.shape}, expected {y.shape}"
-                )
-            return out
-        if edge_index not in self._reset_kernels:
-            self._reset_kernels[edge_index] = _reset_kernel(*self._reset_function(edge_index))
-        fast = self._reset_kernels[edge_index]
-        if fast is not None:
-            try:
-                return fast(float(t), y)
-            except (ArithmeticError, ValueError, TypeError):
-                pass  # the full evaluation below reports it
-        indices, fn = self._reset_function(edge_index)
-        new = np.array(y, dtype=float)
-        if indices:
-            new[list(indices)] = self.locations[edge.source].functions.evaluate(fn, float(t), y)
-        return new
-
-    def _reset_function(self, edge_index: int) -> tuple[tuple[int, ...], VectorFunction]:
-        """The assigned variables' indices and their compiled expressions (built once)."""
-        compiled = self._resets.get(edge_index)
-        if compiled is None:
-            edge = self.automaton.edges[edge_index]
-            assert not isinstance(edge.reset, CallableReset)
-            compiled = self._resets[edge_index] = (
-                tuple(self.var_index[v] for v in edge.reset),
-                self.locations[edge.source].functions.vector(
-                    [
-                        Output(f"reset of {v!r}", e.text, e.substitute(self.automaton.parameters))
-                        for v, e in edge.reset.items()
-                    ],
-                    f"edge {edge_index} ({edge.source} -> {edge.target})",
-                ),
-            )
-        return compiled
+        """State after firing edge ``edge_index`` from ``(t, y)``
+        (:meth:`~hybrid_automata.resets.CompiledResets.apply`)."""
+        return self.resets.apply(edge_index, t, y)
 
     def holds(self, location: str, cond: Condition, t: float, y: FloatArray, tol: float = 0.0) -> bool:
         """Whether ``cond`` holds at ``(t, y)`` in ``location`` (boundary widened by ``tol``).
@@ -398,28 +360,3 @@ def _input_from_expression(ce: CompiledExpression) -> Callable[[float], float]:
         return ce.at(t, [t for _ in ce.args]) if ce.args else float(ce.constant or 0.0)
 
     return value
-
-
-def _reset_kernel(
-    indices: tuple[int, ...], fn: VectorFunction
-) -> Callable[[float, FloatArray], FloatArray] | None:
-    """A reset's assignments as one bare function of ``(t, y)`` (its generated code called
-    directly; arithmetic errors raise as they are), or ``None`` when they read externals."""
-    values_at = fn.state_kernel()
-    if values_at is None:
-        return None
-    targets = list(indices)
-    if not targets:  # no assignment: every variable keeps its value
-
-        def keep(t: float, y: FloatArray) -> FloatArray:
-            return np.array(y, dtype=float)
-
-        return keep
-
-    def reset(t: float, y: FloatArray) -> FloatArray:
-        new = np.array(y, dtype=float)
-        for i, v in zip(targets, values_at(t, y), strict=True):
-            new[i] = v
-        return new
-
-    return reset

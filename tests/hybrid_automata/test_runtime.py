@@ -106,14 +106,6 @@ def test_callable_flow_keeps_its_interface() -> None:
     np.testing.assert_allclose(cl.atom_values(0.0, y), [0.5 - 0.75, 0.75 + 1])
 
 
-def test_resets_match_the_oracle() -> None:
-    ca = CompiledAutomaton(rich_automaton([0]))
-    y = np.array([2.5, -0.5])
-    out = ca.apply_reset(1, 0.3, y)
-    assert out[0] == 2.5 and out[1] == pytest.approx(0.5 + 3.5)
-    assert y.tolist() == [2.5, -0.5]
-
-
 def test_locations_are_compiled_on_first_use_only() -> None:
     m = thermostat()
     chain = HybridAutomaton(
@@ -156,27 +148,3 @@ def test_the_memo_of_the_last_point_sees_every_change_of_the_state() -> None:
     values = cl.atom_values(1.0, y)
     values[:] = 7.0  # the caller's copy: the memo is not affected
     np.testing.assert_array_equal(cl.atom_values(1.0, y), [-0.25, 1.0, 0.25])
-
-
-def test_a_reset_gives_the_same_state_and_errors_on_every_jump() -> None:
-    """The first jump compiles an edge's reset; later ones call its generated code directly.
-    Both give the same state, and the same error where the reset is undefined."""
-    m = HybridAutomaton(
-        "r",
-        ("x", "v"),
-        (location_from_text("a", {"x": "v", "v": "0"}),),
-        (edge_from_text("a", "a", guard="x >= 1", reset={"v": "-v/(x - 3)"}),),
-        "a",
-        {"x": 0.0, "v": 1.0},
-    )
-    ca = CompiledAutomaton(m)
-    y = np.array([2.5, -0.5])
-    first, again = ca.apply_reset(0, 0.3, y), ca.apply_reset(0, 0.3, y)
-    assert first.tolist() == again.tolist() == [2.5, -1.0]
-    assert y.tolist() == [2.5, -0.5]
-    messages = []
-    for _ in range(2):
-        with pytest.raises(EvaluationError) as err:
-            ca.apply_reset(0, 0.3, np.array([3.0, 1.0]))
-        messages.append(str(err.value))
-    assert messages[0] == messages[1] and "-v/(x - 3)" in messages[0]
