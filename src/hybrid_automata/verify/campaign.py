@@ -16,9 +16,10 @@ counterexamples are shrunk afterwards (:mod:`.shrink_phase`), on the same execut
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from ..errors import InvalidOptionError, SpecError
@@ -29,7 +30,7 @@ from .dask_backend import UnitFailure
 from .joint_search import search_properties
 from .local_run import heap_frozen, run_in_pool, worker_context
 from .properties import Property, build_property
-from .search import SearchResult, SpecBuilder, reproduce_command
+from .search import SearchResult, SpecBuilder, reproduce_command, simulations_made
 from .section import Path, Varied, VerifySection, check_names, parse_verify_section
 from .shrink_phase import run_shrink, shrink_units, with_shrunk
 
@@ -197,9 +198,13 @@ def run_unit(unit: WorkUnit, progress: Callable[[], None] | None = None) -> list
     them, :mod:`~.joint_search`, and each run simulated once). A top-level function: safe to
     pickle and to run in a spawned process or on a Dask worker."""
     plan = plan_for(unit)
-    return search_properties(plan.properties, plan.builder, plan.varied, examples=unit.examples,
-                             seed=unit.seed, constants=plan.section.constants, progress=progress,
-                             search=unit.search, shrink=unit.shrink)
+    before = simulations_made()
+    results = search_properties(plan.properties, plan.builder, plan.varied, examples=unit.examples,
+                                seed=unit.seed, constants=plan.section.constants, progress=progress,
+                                search=unit.search, shrink=unit.shrink)
+    if results:  # the unit's simulations, on its first property's result (SearchResult.simulations)
+        results[0] = replace(results[0], simulations=results[0].simulations + simulations_made() - before)
+    return results
 
 
 @dataclass(frozen=True)
@@ -238,6 +243,11 @@ class CampaignResult:
     extra: dict[str, Any] = field(default_factory=dict)
     #: Units that kept failing (worker errors), in batch order; their examples are missing.
     failures: tuple[UnitFailure, ...] = ()
+    #: Simulations the campaign ran, over all its processes (each process's cache spares
+    #: repeats within it), and its wall time in seconds (the spec's first load excluded).
+    #: They depend on the executor and the machine: no part of the report's JSON.
+    simulations: int = 0
+    wall_time_s: float = 0.0
 
     @property
     def holds(self) -> bool:
@@ -288,6 +298,7 @@ def run_campaign(
     ``CampaignResult.failures``; a shrink that fails keeps the example as drawn and is
     reported the same way.
     """
+    started = time.perf_counter()
     n = examples if examples is not None else plan.section.examples
     s = seed if seed is not None else plan.section.seed
     units = make_units(plan, n, s, batch_size, search, shrink=False)
@@ -319,9 +330,12 @@ def run_campaign(
         with heap_frozen(), ProcessPoolExecutor(max_workers=workers, mp_context=worker_context()) as pool:
             results, failures, tasks, shrunk, shrink_failures = run_in_pool(pool, workers, units, run_unit,
                                                                             unit_done)
+    simulations = sum(r.simulations for found in results if found is not None for r in found)
+    simulations += sum(r.simulations for r in shrunk if r is not None)
     results = with_shrunk(units, results, tasks, shrunk)
     ok = [(u, r) for u, r in zip(units, results, strict=True) if r is not None]
     verdicts = merge_results(plan, [u for u, _ in ok], [r for _, r in ok])
     failures = sorted([*failures, *(UnitFailure(f.batch, f"shrinking a counterexample failed: {f.error}")
                                     for f in shrink_failures)], key=lambda f: f.batch)
-    return CampaignResult(plan.spec_path, s, n, tuple(verdicts), failures=tuple(failures))
+    return CampaignResult(plan.spec_path, s, n, tuple(verdicts), failures=tuple(failures),
+                          simulations=simulations, wall_time_s=time.perf_counter() - started)

@@ -52,7 +52,9 @@ def _num(v: Any) -> str:
 
 
 def report_text(result: CampaignResult) -> str:
-    """A readable summary: one block per property, counterexamples with their reproduction."""
+    """A readable summary: one block per property, counterexamples with their reproduction,
+    and the campaign's simulations and wall time (:class:`~.campaign.CampaignResult`; the
+    JSON report leaves them out: they depend on the executor and the machine)."""
     lines = [f"verify {result.spec_path}  (seed {result.seed}, "
              f"up to {result.examples} examples per property)"]
     width = max((len(v.name) for v in result.verdicts), default=0)
@@ -75,4 +77,7 @@ def report_text(result: CampaignResult) -> str:
                  + (f"; {n_bad} refuted" if n_bad else "")
                  + (f"; {len(result.failures)} unit(s) failed, their examples are not checked"
                     if result.failures else ""))
+    if result.simulations and result.wall_time_s > 0:
+        lines.append(f"{result.simulations} simulations in {result.wall_time_s:.2f} s "
+                     f"({result.simulations / result.wall_time_s:.1f} per second)")
     return "\n".join(lines)

@@ -53,6 +53,7 @@ __all__ = [
     "reproduce_command",
     "run_example",
     "search_property",
+    "simulations_made",
     "strategy_for",
 ]
 
@@ -148,6 +149,13 @@ class Run:
 
 _CACHE: OrderedDict[Any, Run] = OrderedDict()
 _CACHE_SIZE = 256
+#: Simulations this process has run (:func:`run_example`'s runs not taken from the cache).
+_SIMULATIONS = [0]
+
+
+def simulations_made() -> int:
+    """How many simulations :func:`run_example` has run in this process so far."""
+    return _SIMULATIONS[0]
 
 
 def clear_cache() -> None:
@@ -167,6 +175,7 @@ def run_example(builder: Builder, values: Values, constants: Mapping[str, str | 
     try:
         automaton, options = builder.build(values)
         ca = CompiledAutomaton(automaton)
+        _SIMULATIONS[0] += 1
         traj = simulate(automaton, options, compiled=ca)  # first: the same run as `hybrid simulate`
         consts = evaluate_constants(constants or {}, automaton, ca, options.t0)
         run = Run(automaton, ca, traj, consts, None, options.t0, RunSignals(traj, ca))
@@ -219,7 +228,11 @@ class Counterexample:
 @dataclass(frozen=True)
 class SearchResult:
     """Verdict of one property: ``examples`` counts the examples drawn up to and including the
-    first failure (all of them when it holds), ``shrinks`` the runs hypothesis made shrinking."""
+    first failure (all of them when it holds), ``shrinks`` the runs hypothesis made shrinking.
+    ``simulations`` counts the simulations run for it in its process (not taken from that
+    process's cache): a work unit's joint search puts all of its own on its first property's
+    result, a shrink on the shrunk result; it depends on the executor, and is no part of the
+    report."""
 
     name: str
     kind: str
@@ -227,6 +240,7 @@ class SearchResult:
     examples: int
     shrinks: int = 0
     counterexample: Counterexample | None = None
+    simulations: int = 0
 
 
 def strategy_for(domain: Range | Choices) -> st.SearchStrategy[Any]:

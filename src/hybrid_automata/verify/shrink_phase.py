@@ -18,11 +18,11 @@ one shrink that is reported.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 from .properties import PropertyResult
-from .search import SearchResult, Values
+from .search import SearchResult, Values, simulations_made
 
 if TYPE_CHECKING:
     from .campaign import WorkUnit
@@ -104,10 +104,12 @@ def run_shrink(task: ShrinkUnit) -> SearchResult:
     for group, named in (("parameters", cx.parameters), ("initial", cx.initial), ("plugin", cx.plugin)):
         for name, value in named.items():
             values[(group, name)] = value
-    return failed_result(prop, plan.builder, plan.varied, examples=task.unit.examples, seed=task.unit.seed,
-                         constants=plan.section.constants, values=values,
-                         result=PropertyResult(prop.name, False, cx.violation), calls=task.found.examples,
-                         shrink=True)
+    before = simulations_made()
+    result = failed_result(prop, plan.builder, plan.varied, examples=task.unit.examples, seed=task.unit.seed,
+                           constants=plan.section.constants, values=values,
+                           result=PropertyResult(prop.name, False, cx.violation), calls=task.found.examples,
+                           shrink=True)
+    return replace(result, simulations=result.simulations + simulations_made() - before)
 
 
 def with_shrunk(

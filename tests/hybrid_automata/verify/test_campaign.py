@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import pickle
 from pathlib import Path
+from typing import Any
+
+import pytest
 
 from conftest import X_CRITICAL
-from hybrid_automata.verify import load_plan, make_units, report_dict, run_campaign, run_unit
+from hybrid_automata.verify import load_plan, make_units, report_dict, report_text, run_campaign, run_unit
 
 
 def test_units_depend_on_examples_and_batches_only(mixed_spec: Path) -> None:
@@ -70,3 +73,27 @@ def test_a_campaign_leaves_the_heap_unfrozen_and_a_callers_freeze_alone(mixed_sp
         assert gc.get_freeze_count() > frozen // 2
     finally:
         gc.unfreeze()
+
+
+def test_a_campaign_counts_the_simulations_it_ran(mixed_spec: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import hybrid_automata.verify.search as search_module
+
+    calls = [0]
+    real = search_module.simulate
+
+    def counting(*args: Any, **kwargs: Any) -> Any:
+        calls[0] += 1
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(search_module, "simulate", counting)
+    search_module.clear_cache()
+    plan = load_plan(str(mixed_spec))
+    serial = run_campaign(plan, examples=12, seed=4, jobs=1)
+    assert serial.simulations == calls[0] >= 12  # every example drawn, and any new run of the shrink
+    assert serial.wall_time_s > 0
+    text = report_text(serial)
+    assert text.splitlines()[-1].startswith(f"{serial.simulations} simulations in ")
+    assert "simulations" not in report_dict(serial) and "wall_time_s" not in report_dict(serial)
+    search_module.clear_cache()  # (forked workers start with this process's cache)
+    parallel = run_campaign(plan, examples=12, seed=4, jobs=2)  # counted in the workers
+    assert parallel.simulations >= serial.simulations
