@@ -37,10 +37,10 @@ from typing import Any
 import numpy as np
 from scipy.integrate import solve_ivp
 
-import hybrid_automata.verify.search as search_module
+import hybrid_automata.verify.runs as runs_module
 from hybrid_automata.spec import load_spec
 from hybrid_automata.verify import load_plan, run_campaign
-from hybrid_automata.verify.search import clear_cache
+from hybrid_automata.verify.runs import clear_cache
 
 SPECS = {"ball": "specs/bouncing_ball.yaml", "case": "specs/fig3_three_states.yaml"}
 
@@ -51,7 +51,7 @@ def count_simulations(
     """The campaign's simulations: ``(x0, e, jumps, zeno)`` of each (``x0``/``e`` NaN where
     the automaton has no such name; ``zeno``: whether the run ended so)."""
     plan = load_plan(path)
-    real = search_module.simulate
+    real = runs_module.simulate
     runs: list[tuple[float, float, int, bool]] = []
 
     def counting(automaton: Any, *a: Any, **k: Any) -> Any:
@@ -61,12 +61,12 @@ def count_simulations(
                      traj.termination.cause == "zeno"))
         return traj
 
-    search_module.simulate = counting  # type: ignore[assignment]
+    runs_module.simulate = counting  # type: ignore[assignment]
     try:
         clear_cache()
         run_campaign(plan, examples=examples, seed=seed, batch_size=batch_size)
     finally:
-        search_module.simulate = real  # type: ignore[assignment]
+        runs_module.simulate = real  # type: ignore[assignment]
     return runs
 
 

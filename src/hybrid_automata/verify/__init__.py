@@ -46,17 +46,9 @@ from .properties import (
 )
 from .report import report_dict, report_json, report_text, write_report
 from .robustness import Evaluation, evaluate
+from .runs import AutomatonBuilder, SpecBuilder, run_example
 from .sampling import RunSignals, SampleGrid, SignalTable
-from .search import (
-    AutomatonBuilder,
-    Counterexample,
-    SearchResult,
-    SpecBuilder,
-    reproduce_command,
-    run_example,
-    search_property,
-    strategy_for,
-)
+from .search import Counterexample, SearchResult, reproduce_command, search_property, strategy_for
 from .section import Choices, PropertySpec, Range, Varied, VerifySection, check_names, parse_verify_section
 from .stl import Formula, StlSyntaxError, parse_stl
 

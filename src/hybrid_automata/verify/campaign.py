@@ -30,7 +30,8 @@ from .dask_backend import UnitFailure
 from .joint_search import search_properties
 from .local_run import heap_frozen, run_in_pool, worker_context
 from .properties import Property, build_property
-from .search import SearchResult, SpecBuilder, reproduce_command, simulations_made
+from .runs import SpecBuilder, simulations_made
+from .search import SearchResult, reproduce_command
 from .section import Path, Varied, VerifySection, check_names, parse_verify_section
 from .shrink_phase import run_shrink, shrink_units, with_shrunk
 

@@ -32,7 +32,8 @@ import scipy.optimize
 
 from .joint_search import failed_result
 from .properties import Property, PropertyResult
-from .search import Builder, SearchResult, Values, check_run, run_example
+from .runs import Builder, Values, check_run, run_example
+from .search import SearchResult
 from .section import Choices, Range, Varied
 
 __all__ = ["FD_STEP", "guided_search"]

@@ -23,17 +23,14 @@ from hypothesis import Phase, given
 from hypothesis import seed as hypothesis_seed
 
 from .properties import Property, PropertyResult
+from .runs import Builder, Values, check_run, run_example
 from .search import (
-    Builder,
     Counterexample,
     SearchResult,
-    Values,
     _no_local_constants,
     _settings_for,
-    check_run,
     drawn_values,
     hypothesis_search,
-    run_example,
     search_property,
     values_strategy,
 )

@@ -22,7 +22,8 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 from .properties import PropertyResult
-from .search import SearchResult, Values, simulations_made
+from .runs import Values, simulations_made
+from .search import SearchResult
 
 if TYPE_CHECKING:
     from .campaign import WorkUnit

@@ -76,17 +76,17 @@ def test_a_campaign_leaves_the_heap_unfrozen_and_a_callers_freeze_alone(mixed_sp
 
 
 def test_a_campaign_counts_the_simulations_it_ran(mixed_spec: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    import hybrid_automata.verify.search as search_module
+    import hybrid_automata.verify.runs as runs_module
 
     calls = [0]
-    real = search_module.simulate
+    real = runs_module.simulate
 
     def counting(*args: Any, **kwargs: Any) -> Any:
         calls[0] += 1
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(search_module, "simulate", counting)
-    search_module.clear_cache()
+    monkeypatch.setattr(runs_module, "simulate", counting)
+    runs_module.clear_cache()
     plan = load_plan(str(mixed_spec))
     serial = run_campaign(plan, examples=12, seed=4, jobs=1)
     assert serial.simulations == calls[0] >= 12  # every example drawn, and any new run of the shrink
@@ -94,6 +94,6 @@ def test_a_campaign_counts_the_simulations_it_ran(mixed_spec: Path, monkeypatch:
     text = report_text(serial)
     assert text.splitlines()[-1].startswith(f"{serial.simulations} simulations in ")
     assert "simulations" not in report_dict(serial) and "wall_time_s" not in report_dict(serial)
-    search_module.clear_cache()  # (forked workers start with this process's cache)
+    runs_module.clear_cache()  # (forked workers start with this process's cache)
     parallel = run_campaign(plan, examples=12, seed=4, jobs=2)  # counted in the workers
     assert parallel.simulations >= serial.simulations

@@ -3,18 +3,12 @@
 from __future__ import annotations
 
 import math
-import struct
-from pathlib import Path
 
 import pytest
 from examples import bouncing_ball
-from hypothesis import given
-from hypothesis import strategies as st
 
 from conftest import X_CRITICAL, G
 from hybrid_automata.simulate import SimulationOptions
-from hybrid_automata.spec import load_spec
-from hybrid_automata.spec.yaml_source import parse_scalar
 from hybrid_automata.verify import (
     AutomatonBuilder,
     PropertySpec,
@@ -24,7 +18,6 @@ from hybrid_automata.verify import (
     reproduce_command,
     search_property,
 )
-from hybrid_automata.verify.search import SpecBuilder, format_value, override_value
 
 OPTIONS = SimulationOptions(t_end=2.0, rtol=1e-9, atol=1e-11)
 VARIED = (Varied("parameters", "e", Range(0.5, 0.95)), Varied("initial", "x", Range(0.5, 3.0)))
@@ -98,32 +91,3 @@ def test_reproduce_command_quotes_values() -> None:
     cmd = reproduce_command("specs/my spec.yaml", {"e": 0.5, "x": 2.0000000000000004, "mode": "a b"})
     assert cmd == ("hybrid simulate 'specs/my spec.yaml' --set e=0.5 --set x=2.0000000000000004 "
                    "--set 'mode=a b'")
-
-
-@given(st.floats(allow_nan=True, allow_infinity=True) | st.integers() | st.booleans() | st.text(max_size=8))
-def test_an_override_value_is_what_the_yaml_reading_of_its_text_gives(value: object) -> None:
-    # SpecBuilder hands finite floats to the loader as they are: the same value, bit for
-    # bit, as `hybrid simulate --set NAME=TEXT` reads from the text a reproduce command shows.
-    given_value = override_value(value)
-    read = parse_scalar(format_value(value))
-    if isinstance(given_value, str):
-        assert given_value == format_value(value)
-    else:
-        assert type(value) is float and math.isfinite(value)
-        assert type(read) is float and struct.pack("<d", read) == struct.pack("<d", given_value)
-
-
-def test_a_spec_built_with_float_values_equals_the_one_built_from_their_text(tmp_path: Path) -> None:
-    spec = tmp_path / "ball.yaml"
-    spec.write_text(
-        "name: ball\nparameters: {g: 9.81, e: 0.8}\nvariables: [x, v]\n"
-        "locations:\n  fall: {flow: {x: v, v: -g}, invariant: x >= 0}\n"
-        "edges: [{source: fall, target: fall, guard: x <= 0 and v < 0, reset: {v: -e*v}}]\n"
-        "initial: {location: fall, state: {x: 1.0, v: 0.0}}\nsimulation: {t_end: 2}\n"
-    )
-    values = {("parameters", "e"): 0.1 + 0.2, ("initial", "x"): -0.0, ("parameters", "g"): 1e-5}
-    automaton, options = SpecBuilder(str(spec)).build(values)
-    texts = {name: format_value(v) for (_group, name), v in values.items()}
-    expected = load_spec(spec, overrides=texts)
-    assert automaton == expected.automaton and options == expected.options
-    assert math.copysign(1.0, automaton.initial_state["x"]) == -1.0
