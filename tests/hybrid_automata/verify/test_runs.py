@@ -23,6 +23,12 @@ from hybrid_automata.verify.runs import (
     simulations_made,
 )
 
+BALL = (
+    "name: ball\nparameters: {g: 9.81, e: 0.8}\nvariables: [x, v]\n"
+    "locations:\n  fall: {flow: {x: v, v: -g}, invariant: x >= 0}\n"
+    "edges: [{source: fall, target: fall, guard: x <= 0 and v < 0, reset: {v: -e*v}}]\n"
+    "initial: {location: fall, state: {x: 1.0, v: 0.0}}\nsimulation: {t_end: 2}\n"
+)
 
 @given(st.floats(allow_nan=True, allow_infinity=True) | st.integers() | st.booleans() | st.text(max_size=8))
 def test_an_override_value_is_what_the_yaml_reading_of_its_text_gives(value: object) -> None:
@@ -39,12 +45,7 @@ def test_an_override_value_is_what_the_yaml_reading_of_its_text_gives(value: obj
 
 def test_a_spec_built_with_float_values_equals_the_one_built_from_their_text(tmp_path: Path) -> None:
     spec = tmp_path / "ball.yaml"
-    spec.write_text(
-        "name: ball\nparameters: {g: 9.81, e: 0.8}\nvariables: [x, v]\n"
-        "locations:\n  fall: {flow: {x: v, v: -g}, invariant: x >= 0}\n"
-        "edges: [{source: fall, target: fall, guard: x <= 0 and v < 0, reset: {v: -e*v}}]\n"
-        "initial: {location: fall, state: {x: 1.0, v: 0.0}}\nsimulation: {t_end: 2}\n"
-    )
+    spec.write_text(BALL)
     values = {("parameters", "e"): 0.1 + 0.2, ("initial", "x"): -0.0, ("parameters", "g"): 1e-5}
     automaton, options = SpecBuilder(str(spec)).build(values)
     texts = {name: format_value(v) for (_group, name), v in values.items()}
@@ -69,12 +70,7 @@ def test_a_run_is_simulated_once_per_builder_and_values_until_the_cache_is_clear
 
 def test_a_build_that_fails_is_a_run_with_its_error_and_no_simulation(tmp_path: Path) -> None:
     spec = tmp_path / "ball.yaml"
-    spec.write_text(
-        "name: ball\nparameters: {g: 9.81, e: 0.8}\nvariables: [x, v]\n"
-        "locations:\n  fall: {flow: {x: v, v: -g}, invariant: x >= 0}\n"
-        "edges: [{source: fall, target: fall, guard: x <= 0 and v < 0, reset: {v: -e*v}}]\n"
-        "initial: {location: fall, state: {x: 1.0, v: 0.0}}\nsimulation: {t_end: 2}\n"
-    )
+    spec.write_text(BALL)
     clear_cache()
     before = simulations_made()
     run = run_example(SpecBuilder(str(spec)), {("parameters", "nosuch"): 1.0})
