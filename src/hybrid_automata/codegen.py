@@ -25,48 +25,20 @@ from __future__ import annotations
 
 import copy
 import math
-import types
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import sympy
-from sympy.printing.pycode import PythonCodePrinter
 
 from .errors import EvaluationError
+from .real_code import lambdify_math, with_globals
 
 __all__ = ["Output", "VectorFunction", "check_defined_outputs", "describe_point"]
 
 #: Exceptions that an expression of the language can raise on real numbers.
 ARITHMETIC_ERRORS: tuple[type[Exception], ...] = (ArithmeticError, ValueError, TypeError)
-
-
-class _RealPrinter(PythonCodePrinter):
-    """Python/``math`` code with real-only powers: a non-integer power is ``math.pow``, which
-    raises on a negative base where Python's ``**`` would return a complex number."""
-
-    def _print_Pow(self, expr: sympy.Pow, rational: bool = False) -> str:
-        exp = expr.exp
-        if exp.is_Integer or exp in (sympy.S.Half, -sympy.S.Half):
-            return str(super()._print_Pow(expr, rational=rational))
-        return f"{self._module_format('math.pow')}({self._print(expr.base)}, {self._print(exp)})"
-
-
-def _real_printer() -> _RealPrinter:
-    # The settings lambdify gives its own printers: names as in the module namespace.
-    return _RealPrinter(
-        {
-            "fully_qualified_modules": False,
-            "inline": True,
-            "allow_unknown_functions": True,
-            "user_functions": {},
-        }
-    )
-
-
-def _lambdify_math(args: list[Any], exprs: Any, cse: Any = False) -> Callable[..., Any]:
-    return sympy.lambdify(args, exprs, modules=["math"], printer=_real_printer(), cse=cse, docstring_limit=0)
 
 
 @dataclass(frozen=True)
@@ -185,7 +157,7 @@ class VectorFunction:
         self.constant = all(not {str(v) for v in e.free_symbols} - self.constants for e in self._outs)
         repl, reduced = self._cse()
         args = [self._t, self._ys, self._es]
-        self._point: Callable[..., Any] = _lambdify_math(args, reduced, cse=lambda _e: (repl, reduced))
+        self._point: Callable[..., Any] = lambdify_math(args, reduced, cse=lambda _e: (repl, reduced))
         self._grid_fn: Callable[..., Any] | None = None
         self._grid_cse = (repl, reduced)
         self._diagnostics: list[tuple[str, str, frozenset[str], Callable[..., Any]]] | None = None
@@ -205,7 +177,7 @@ class VectorFunction:
         out.definitions = tuple(_used_definitions(definitions, [o.sym for o in out.outputs]))
         out._values = dict(values)
         out._base = self
-        out._point = _with_globals(self._point, out._values)
+        out._point = with_globals(self._point, out._values)
         out._grid_fn = None
         out._diagnostics = None
         return out
@@ -289,7 +261,7 @@ class VectorFunction:
         """Raw numpy values over a grid (numpy semantics; scalars for constant outputs)."""
         if self._grid_fn is None:
             if self._base is not None:
-                self._grid_fn = _with_globals(self._base._grid_function(), self._values)
+                self._grid_fn = with_globals(self._base._grid_function(), self._values)
             else:
                 self._grid_fn = self._grid_function()
         with np.errstate(all="ignore"):
@@ -351,11 +323,11 @@ class VectorFunction:
             diags: list[tuple[str, str, frozenset[str], Callable[..., Any]]] = []
             for (name, expr), (_, safe) in zip(self.definitions, self._defs, strict=True):
                 names = frozenset(str(s) for s in expr.free_symbols)
-                fn = _with_globals(_lambdify_math(args, safe), self._values)
+                fn = with_globals(lambdify_math(args, safe), self._values)
                 diags.append((f"algebraic variable {name!r}", str(expr), names, fn))
             for o, safe in zip(self.outputs, self._outs, strict=True):
                 names = frozenset(str(s) for s in o.sym.free_symbols)
-                fn = _with_globals(_lambdify_math(args, safe), self._values)
+                fn = with_globals(lambdify_math(args, safe), self._values)
                 diags.append((o.label, o.text, names, fn))
             self._diagnostics = diags
         zvals = [math.nan] * len(self.definitions)
@@ -401,12 +373,3 @@ def check_defined_outputs(
                 expression=text,
                 reason="division by zero",
             )
-
-
-def _with_globals(fn: Callable[..., Any], values: dict[str, float]) -> Callable[..., Any]:
-    """A copy of generated function ``fn`` whose global names include ``values``."""
-    if not values:
-        return fn
-    namespace = dict(fn.__globals__)
-    namespace.update(values)
-    return types.FunctionType(fn.__code__, namespace, fn.__name__, fn.__defaults__, fn.__closure__)
