@@ -50,6 +50,7 @@ import numpy as np
 import scipy
 import scipy.integrate
 import sympy
+from hand_loops import HandRun, chain_rhs, hand_ball, hand_chain, hand_thermostat
 
 from hybrid_automata.model import HybridAutomaton, edge_from_text, location_from_text
 from hybrid_automata.simulate import SimulationOptions, simulate
@@ -60,143 +61,12 @@ JUMP_TIME_TOL = 1e-6
 
 
 @dataclass
-class HandRun:
-    jump_times: list[float]
-    rhs_evaluations: int
-
-
-@dataclass
 class Case:
     name: str
     automaton: HybridAutomaton
     options: SimulationOptions
     hand: Callable[[int], HandRun]  # argument: the number of jumps to make
     hand_rhs: Callable[[float, np.ndarray], np.ndarray]  # the loop's RHS in the initial location
-
-
-def _max_step(opt: SimulationOptions) -> float:
-    return opt.max_step if opt.max_step is not None else (opt.t_end - opt.t0) / 100
-
-
-def _event(
-    fn: Callable[[float, np.ndarray], float], direction: float
-) -> Callable[[float, np.ndarray], float]:
-    fn.terminal = True  # type: ignore[attr-defined]
-    fn.direction = direction  # type: ignore[attr-defined]
-    return fn
-
-
-# -- hand-written loops ------------------------------------------------------------------
-
-
-def hand_ball(opt: SimulationOptions, g: float, e: float, x0: float, v0: float) -> Callable[[int], HandRun]:
-    def run(n_jumps: int) -> HandRun:
-        count = 0
-
-        def rhs(t: float, y: np.ndarray) -> np.ndarray:
-            nonlocal count
-            count += 1
-            return np.array([y[1], -g])
-
-        floor = _event(lambda t, y: y[0], -1.0)
-        t, y, jumps = opt.t0, np.array([x0, v0]), []
-        while len(jumps) < n_jumps and t < opt.t_end:
-            sol = scipy.integrate.solve_ivp(
-                rhs,
-                (t, opt.t_end),
-                y,
-                method=opt.method,
-                rtol=opt.rtol,
-                atol=opt.atol,
-                max_step=_max_step(opt),
-                events=floor,
-            )
-            if sol.status != 1:
-                break
-            t, y = float(sol.t_events[0][0]), sol.y_events[0][0].copy()
-            y[1] = -e * y[1]
-            jumps.append(t)
-        return HandRun(jumps, count)
-
-    return run
-
-
-def hand_thermostat(
-    opt: SimulationOptions, heat: float, k: float, low: float, high: float, x0: float
-) -> Callable[[int], HandRun]:
-    def run(n_jumps: int) -> HandRun:
-        count = 0
-
-        def on(t: float, y: np.ndarray) -> np.ndarray:
-            nonlocal count
-            count += 1
-            return heat - k * y
-
-        def off(t: float, y: np.ndarray) -> np.ndarray:
-            nonlocal count
-            count += 1
-            return -k * y
-
-        too_hot = _event(lambda t, y: y[0] - high, 1.0)
-        too_cold = _event(lambda t, y: y[0] - low, -1.0)
-        t, y, heating, jumps = opt.t0, np.array([x0]), True, []
-        while len(jumps) < n_jumps and t < opt.t_end:
-            sol = scipy.integrate.solve_ivp(
-                on if heating else off,
-                (t, opt.t_end),
-                y,
-                method=opt.method,
-                rtol=opt.rtol,
-                atol=opt.atol,
-                max_step=_max_step(opt),
-                events=too_hot if heating else too_cold,
-            )
-            if sol.status != 1:
-                break
-            t, y, heating = float(sol.t_events[0][0]), sol.y_events[0][0].copy(), not heating
-            jumps.append(t)
-        return HandRun(jumps, count)
-
-    return run
-
-
-def hand_chain(opt: SimulationOptions, n: int) -> Callable[[int], HandRun]:
-    def run(n_jumps: int) -> HandRun:
-        count = 0
-
-        def rhs(t: float, y: np.ndarray) -> np.ndarray:
-            nonlocal count
-            count += 1
-            return _chain_rhs(t, y)
-
-        full = _event(lambda t, y: y[-1] - 0.5, 1.0)
-        t, y, jumps = opt.t0, np.zeros(n), []
-        while len(jumps) < n_jumps and t < opt.t_end:
-            sol = scipy.integrate.solve_ivp(
-                rhs,
-                (t, opt.t_end),
-                y,
-                method=opt.method,
-                rtol=opt.rtol,
-                atol=opt.atol,
-                max_step=_max_step(opt),
-                events=full,
-            )
-            if sol.status != 1:
-                break
-            t, y = float(sol.t_events[0][0]), sol.y_events[0][0].copy()
-            y[-1] = 0.0
-            jumps.append(t)
-        return HandRun(jumps, count)
-
-    return run
-
-
-def _chain_rhs(t: float, y: np.ndarray) -> np.ndarray:
-    dy = np.empty_like(y)
-    dy[:-1] = y[1:] - y[:-1]
-    dy[-1] = 1.0 - y[-1]
-    return dy
 
 
 # -- the same systems for the project -----------------------------------------------------
@@ -254,7 +124,7 @@ def cases(quick: bool) -> list[Case]:
     chain_opt = SimulationOptions(t_end=7.0, method="RK45", rtol=1e-8, atol=1e-10)
     for n in (2, 8) if quick else (2, 8, 32, 128):
         out.append(
-            Case(f"N-chain, N={n}", chain_automaton(n), chain_opt, hand_chain(chain_opt, n), _chain_rhs)
+            Case(f"N-chain, N={n}", chain_automaton(n), chain_opt, hand_chain(chain_opt, n), chain_rhs)
         )
     return out
 
