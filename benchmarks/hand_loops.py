@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.integrate
@@ -26,6 +27,19 @@ class HandRun:
 
 def _max_step(opt: SimulationOptions) -> float:
     return opt.max_step if opt.max_step is not None else (opt.t_end - opt.t0) / 100
+
+
+def _solve(
+    rhs: Callable[[float, np.ndarray], np.ndarray],
+    t: float,
+    y: np.ndarray,
+    opt: SimulationOptions,
+    event: Callable[[float, np.ndarray], float],
+) -> Any:
+    """One ``solve_ivp`` call from ``(t, y)`` to ``t_end`` with the options' method,
+    tolerances and step bound, stopping at ``event``."""
+    return scipy.integrate.solve_ivp(rhs, (t, opt.t_end), y, method=opt.method, rtol=opt.rtol, atol=opt.atol,
+                                     max_step=_max_step(opt), events=event)
 
 
 def _event(
@@ -48,16 +62,7 @@ def hand_ball(opt: SimulationOptions, g: float, e: float, x0: float, v0: float) 
         floor = _event(lambda t, y: y[0], -1.0)
         t, y, jumps = opt.t0, np.array([x0, v0]), []
         while len(jumps) < n_jumps and t < opt.t_end:
-            sol = scipy.integrate.solve_ivp(
-                rhs,
-                (t, opt.t_end),
-                y,
-                method=opt.method,
-                rtol=opt.rtol,
-                atol=opt.atol,
-                max_step=_max_step(opt),
-                events=floor,
-            )
+            sol = _solve(rhs, t, y, opt, floor)
             if sol.status != 1:
                 break
             t, y = float(sol.t_events[0][0]), sol.y_events[0][0].copy()
@@ -88,16 +93,7 @@ def hand_thermostat(
         too_cold = _event(lambda t, y: y[0] - low, -1.0)
         t, y, heating, jumps = opt.t0, np.array([x0]), True, []
         while len(jumps) < n_jumps and t < opt.t_end:
-            sol = scipy.integrate.solve_ivp(
-                on if heating else off,
-                (t, opt.t_end),
-                y,
-                method=opt.method,
-                rtol=opt.rtol,
-                atol=opt.atol,
-                max_step=_max_step(opt),
-                events=too_hot if heating else too_cold,
-            )
+            sol = _solve(on if heating else off, t, y, opt, too_hot if heating else too_cold)
             if sol.status != 1:
                 break
             t, y, heating = float(sol.t_events[0][0]), sol.y_events[0][0].copy(), not heating
@@ -119,16 +115,7 @@ def hand_chain(opt: SimulationOptions, n: int) -> Callable[[int], HandRun]:
         full = _event(lambda t, y: y[-1] - 0.5, 1.0)
         t, y, jumps = opt.t0, np.zeros(n), []
         while len(jumps) < n_jumps and t < opt.t_end:
-            sol = scipy.integrate.solve_ivp(
-                rhs,
-                (t, opt.t_end),
-                y,
-                method=opt.method,
-                rtol=opt.rtol,
-                atol=opt.atol,
-                max_step=_max_step(opt),
-                events=full,
-            )
+            sol = _solve(rhs, t, y, opt, full)
             if sol.status != 1:
                 break
             t, y = float(sol.t_events[0][0]), sol.y_events[0][0].copy()
