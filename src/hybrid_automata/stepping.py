@@ -355,12 +355,14 @@ def point_evaluator(interp: Any) -> Callable[[float], FloatArray]:
     # y = h Q p + y_old with p = [x, x^2, ...] by successive products (numpy's cumprod), as
     # SciPy computes it; the product by h in place is the same multiplication.
     if k == 4:  # RK45
+        p = np.empty(4)  # the powers, written in place (dot reads them before the next call)
 
         def at4(t: float) -> FloatArray:
             x = (t - t_old) / h
             x2 = x * x
             x3 = x2 * x
-            y: FloatArray = dot((x, x2, x3, x3 * x))
+            p[0], p[1], p[2], p[3] = x, x2, x3, x3 * x
+            y: FloatArray = dot(p)
             y *= h
             y += y_old
             return y
