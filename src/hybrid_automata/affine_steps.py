@@ -122,7 +122,7 @@ _POLYS: dict[tuple[Any, int], Callable[..., Any]] = {}
 
 def _polys_function(structure: tuple[Any, ...], K: int) -> Callable[..., Any]:
     """The straight-line code of :func:`slot_polys` for slots of the affine ``structure``
-    (:meth:`~hybrid_automata.slot_values.SlotValues.affine` ``.shape()``) and interpolants with
+    (:meth:`~hybrid_automata.affine_slots.AffineSlots.shape`) and interpolants with
     ``K`` columns of ``Q``. Per step: each variable's travel ``h sum_k |Q_vk|`` once; per
     slot its value at the step's start ``s0 = c . y_old + e t_old + d``, the crude bound
     ``B``, the band bound ``beta``, the rounding margin (:data:`ULPS` ulps of the terms

@@ -14,13 +14,13 @@ from .errors import HybridAutomatonError
 from .model import FloatArray
 from .runtime import CompiledLocation
 
-__all__ = ["FLOW_ERRORS", "FlowCalls"]
+__all__ = ["FlowCalls"]
 
 #: ``progress(t)`` is also called every this many flow evaluations (long segments).
 _PROGRESS_EVERY = 512
 
 #: What a flow may raise that ends the run as a ``solver_failure``.
-FLOW_ERRORS = (HybridAutomatonError, np.linalg.LinAlgError, ArithmeticError, ValueError, TypeError)
+_FLOW_ERRORS = (HybridAutomatonError, np.linalg.LinAlgError, ArithmeticError, ValueError, TypeError)
 
 #: Up to this many variables the flow's finiteness is tested on its list of values (a sum),
 #: beyond it on the array (a dot product): whichever is cheaper.
@@ -73,7 +73,7 @@ class FlowCalls:
         flow = functools.partial(self._flow, loc)
 
         def fun(t: float, y: FloatArray) -> FloatArray:
-            if t == self._memo_t:  # (rare: the remembered point's full test is _rhs's)
+            if t == self._memo_t:  # (rare: the remembered point's full test is rhs's)
                 return self.rhs(loc, t, y)
             return flow(t, y)
 
@@ -126,12 +126,12 @@ class FlowCalls:
         def diagnosed(t: float, y: FloatArray, exc: Exception) -> RunStop:
             try:
                 fn.point(t, fn.select(y), ())
-            except FLOW_ERRORS as again:
+            except _FLOW_ERRORS as again:
                 exc = again
             return self._flow_failure(loc, t, exc)
 
         def counted(t: float, y: FloatArray) -> FloatArray:
-            if solver and t == self._memo_t:  # (rare: the remembered point's full test is _rhs's)
+            if solver and t == self._memo_t:  # (rare: the remembered point's full test is rhs's)
                 return self.rhs(loc, t, y)
             self.evaluations += 1
             try:
@@ -139,7 +139,7 @@ class FlowCalls:
                 dy: FloatArray = array(vals, dtype=float)
             except RunStop:
                 raise
-            except FLOW_ERRORS as exc:
+            except _FLOW_ERRORS as exc:
                 raise diagnosed(t, y, exc) from None
             if len(vals) != n or not isfinite(sum(vals)):
                 self._check_flow(loc, t, y, dy)
@@ -154,14 +154,14 @@ class FlowCalls:
         kernel = loc.flow_kernel
 
         def counted(t: float, y: FloatArray) -> FloatArray:
-            if solver and t == self._memo_t:  # (rare: the remembered point's full test is _rhs's)
+            if solver and t == self._memo_t:  # (rare: the remembered point's full test is rhs's)
                 return self.rhs(loc, t, y)
             self.evaluations += 1
             try:
                 dy = kernel(t, y)
             except RunStop:
                 raise
-            except FLOW_ERRORS as exc:
+            except _FLOW_ERRORS as exc:
                 raise self._flow_failure(loc, t, exc) from None
             if dy.shape != y.shape or not math.isfinite(dy.dot(dy)):
                 self._check_flow(loc, t, y, dy)

@@ -61,8 +61,7 @@ class SlotValues:
         self._probe = probe
         self._cap = _BAND_CAP * event_tol
         self._event_tol = event_tol
-        self._resting_kinds = [a.kind in ("ge", "gt") for a in self.atoms]
-        self._resting_rows = np.flatnonzero(self._resting_kinds)
+        self._resting_rows = np.flatnonzero([a.kind in ("ge", "gt") for a in self.atoms])
         self._resting_list: list[int] = self._resting_rows.tolist()
         self._mask: list[bool] | None = None  # the location's affine_mask, read on first use
         self._mask_read = False
